@@ -27,7 +27,7 @@ from design.seaway import (Allowances, calm_water_resistance, hull_propulsion_fa
 from design.solvers import bracketed_root
 from design.voyage import fuel_per_distance, route_average_speed, time_weighted_speed
 from design.units import G, KN
-from seakeeping_tables.table import FroudeCurves, SeakeepingTable
+from seakeeping_tables.table import FroudeCurves, SeakeepingTable, interpolate_curves
 
 SPEED_TOLERANCE_MS = 1e-5
 SPEED_SEARCH_MS = (1.0 * KN, 40.0 * KN)  # bracket of the attainable-speed solve
@@ -86,13 +86,14 @@ class _SeaCurves:
         h = np.asarray(h13_m, dtype=float)
         args = dict(lb=hull.lb[:, None], bt=hull.bt[:, None], cb=hull.cb[:, None],
                     h13_over_lbp=h / hull.lbp[:, None], extrapolate=True)
-        self.added = table.froude_curves("added_resistance_1e3_over_rho_g_lbp3", **args)
-        self.motion = None if not motions else _MotionCurves(
-            table.froude_curves("acceleration_rms_over_g", station=15, **args),
-            table.froude_curves("acceleration_rms_over_g", **args),
-            table.froude_curves("relative_motion_rms_over_lbp", station=1, **args),
-            table.froude_curves("relative_motion_rms_over_lbp", station=2, **args),
-            table.froude_curves("relative_velocity_rms_over_sqrt_g_lbp", station=2, **args))
+        requests = [("added_resistance_1e3_over_rho_g_lbp3", None)]
+        if motions:
+            requests += [("acceleration_rms_over_g", 15), ("acceleration_rms_over_g", None),
+                         ("relative_motion_rms_over_lbp", 1), ("relative_motion_rms_over_lbp", 2),
+                         ("relative_velocity_rms_over_sqrt_g_lbp", 2)]
+        curves = table.froude_curve_set(requests, **args)
+        self.added = curves[0]
+        self.motion = _MotionCurves(*curves[1:]) if motions else None
 
     def all_curves(self):
         return (self.added,) + (tuple(self.motion) if self.motion is not None else ())
@@ -256,9 +257,8 @@ class SeawayModel:
                                             p.pitch_ratio_bounds)
         table = optimum_pitch_table(p.area_ratio, p.blades, p.pitch_ratio_bounds)
         pitch = table(kt_over_j2, reynolds)
-        j = prop.advance_ratio_for_loading(kt_over_j2, pitch, p.area_ratio, p.blades, reynolds)
-        kt = prop.thrust_coefficient(j, pitch, p.area_ratio, p.blades, reynolds)
-        kq = prop.torque_coefficient(j, pitch, p.area_ratio, p.blades, reynolds)
+        j, kt, kq = prop.operating_point_for_loading(kt_over_j2, pitch, p.area_ratio, p.blades,
+                                                     reynolds)
         at_bound = (pitch <= p.pitch_ratio_bounds[0] + 1e-9) | (pitch >= p.pitch_ratio_bounds[1] - 1e-9)
         return prop.PropellerOptimum(pitch, j, j * kt / (2.0 * np.pi * kq), kt, kq, at_bound)
 
@@ -281,9 +281,7 @@ class SeawayModel:
         pitch, rn = per_design(design["pitch_ratio"]), per_design(design["reynolds"])
         components = self._resistance(speed, self.sea, h13, hull)
         c = thrust_loading(components["total"], speed, wake, t, diameter, hull.rho)
-        j = prop.advance_ratio_for_loading(c, pitch, p.area_ratio, p.blades, rn)
-        kt = prop.thrust_coefficient(j, pitch, p.area_ratio, p.blades, rn)
-        kq = prop.torque_coefficient(j, pitch, p.area_ratio, p.blades, rn)
+        j, kt, kq = prop.operating_point_for_loading(c, pitch, p.area_ratio, p.blades, rn)
         pd, n = propeller_power(j, kq, speed, wake, diameter, hull.rho, eta_r)
         eta0 = j * kt / (2.0 * np.pi * kq)
         return {"brake_power": pd / p.shaft_efficiency, "n": n, "advance_ratio": j,
@@ -331,14 +329,12 @@ class SeawayModel:
 
     def _margins(self, curves: _MotionCurves, lbp, freeboard, draft, speed) -> dict:
         fn = table_froude_number(speed, lbp)
+        acc15, acc, rel1, rel2, vel2 = (c.values for c in interpolate_curves(curves, fn))
         return motion_margins(
             self.method.limits, lbp=lbp, freeboard_station1=freeboard, draft_station2=draft,
-            acceleration_rms_g_station15=curves.acceleration_station15.at(fn).values,
-            acceleration_rms_g_max=curves.acceleration_all.at(fn).values.max(axis=-1),
-            relative_motion_rms_station1=curves.relative_motion_station1.at(fn).values * lbp,
-            relative_motion_rms_station2=curves.relative_motion_station2.at(fn).values * lbp,
-            relative_velocity_rms_station2=(curves.relative_velocity_station2.at(fn).values
-                                            * np.sqrt(G * lbp)))
+            acceleration_rms_g_station15=acc15, acceleration_rms_g_max=acc.max(axis=-1),
+            relative_motion_rms_station1=rel1 * lbp, relative_motion_rms_station2=rel2 * lbp,
+            relative_velocity_rms_station2=vel2 * np.sqrt(G * lbp))
 
     def speed_with_motion_limits(self, speed_power):
         """Voluntary speed reduction (METHOD 1.6): the highest speed not above the attainable
@@ -423,7 +419,8 @@ class SeawayModel:
 
     def _final_extrapolation(self, fn):
         """Where the final speeds sit beyond the table in any quantity the model uses."""
-        return np.logical_or.reduce([c.at(fn).extrapolated for c in self.sea.all_curves()])
+        return np.logical_or.reduce([c.extrapolated for c in
+                                     interpolate_curves(self.sea.all_curves(), fn)])
 
 
 def _stack(margins: dict) -> np.ndarray:

@@ -36,6 +36,7 @@ __all__ = [
     "thrust_coefficient", "torque_coefficient", "open_water_efficiency", "open_water",
     "reynolds_correction", "reynolds_number_075R", "reynolds_number_07R",
     "check_range", "advance_ratio_at_zero_thrust", "advance_ratio_for_loading",
+    "operating_point_for_loading",
     "advance_ratio_for_power_loading", "optimum_pitch_ratio",
 ]
 
@@ -419,11 +420,34 @@ def advance_ratio_for_loading(kt_over_j2, pitch_ratio, area_ratio, blades, reyno
     Broadcasts; numpy only.  Raises OutOfRangeError outside the regression's range and
     ConvergenceError (naming how many elements and where) if a root is missing.
     """
+    return _loading_root(kt_over_j2, pitch_ratio, area_ratio, blades, reynolds)[0]
+
+
+def _loading_root(kt_over_j2, pitch_ratio, area_ratio, blades, reynolds):
+    """(J, KT coefficients in J) of :func:`advance_ratio_for_loading`."""
     c = _check_loading("thrust loading KT/J^2", kt_over_j2)
     check_range(pitch_ratio, area_ratio, blades, reynolds=reynolds)
     a = _kt_coefficients(pitch_ratio, area_ratio, blades, reynolds)
     context = {"KT/J^2": c, "P/D": pitch_ratio, "AE/A0": area_ratio, "Z": blades}
-    return _solve_loading(a, c, 2, None, _first_minimum(a), "advance_ratio_for_loading", context)
+    return _solve_loading(a, c, 2, None, _first_minimum(a), "advance_ratio_for_loading",
+                          context), a
+
+
+class OperatingPoint(NamedTuple):
+    advance_ratio: object
+    thrust_coefficient: object
+    torque_coefficient: object
+
+
+def operating_point_for_loading(kt_over_j2, pitch_ratio, area_ratio, blades,
+                                reynolds=None) -> OperatingPoint:
+    """J, KT and KQ where KT(J) meets the thrust-loading curve c J^2: the result of
+    :func:`advance_ratio_for_loading` with :func:`thrust_coefficient` and
+    :func:`torque_coefficient` at it, the geometry reduced to polynomials in J once (what a
+    sweep needs at every iterate of its speed solves).  Numpy only."""
+    j, a = _loading_root(kt_over_j2, pitch_ratio, area_ratio, blades, reynolds)
+    b = _kq_coefficients(pitch_ratio, area_ratio, blades, reynolds)
+    return OperatingPoint(j, _horner(a, j), _horner(b, j))
 
 
 def advance_ratio_for_power_loading(kq_over_j3, pitch_ratio, area_ratio, blades, reynolds=None):

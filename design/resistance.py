@@ -226,18 +226,21 @@ def wave_coefficients(*, lwl, beam, draft, volume, cp, cm, cwp, lcb_percent, abt
     return WaveCoefficients(c1, c2, c3, c5, c7, _c15(lwl, volume), c16, c17, m1, m3, lam, ie)
 
 
-def _hump_coefficient(fn, wc, cp, variant):
-    """m2 of [HM82] or m4 of [H84]: the amplitude of the humps and hollows."""
+def _hump_coefficient(fn, wc, cp, variant, fn_minus2=None):
+    """m2 of [HM82] or m4 of [H84]: the amplitude of the humps and hollows (``fn_minus2``:
+    Fn^-2 if already at hand)."""
     if variant == "1982":
-        return wc.c15 * cp**2 * bk.exp(-0.1 * bk.power(fn, -2.0))
+        fn_minus2 = bk.power(fn, -2.0) if fn_minus2 is None else fn_minus2
+        return wc.c15 * cp**2 * bk.exp(-0.1 * fn_minus2)
     return wc.c15 * 0.4 * bk.exp(-0.034 * bk.power(fn, -3.29))
 
 
 def _rw(fn, c_lead, m_lead, wc, cp, weight, variant):
     """c_lead c2 c5 rho g V exp(m_lead Fn^d + m cos(lambda Fn^-2)); weight = rho g volume."""
-    hump = _hump_coefficient(fn, wc, cp, variant)
-    return c_lead * wc.c2 * wc.c5 * weight * bk.exp(
-        m_lead * bk.power(fn, _D_EXP) + hump * bk.cos(wc.lam * bk.power(fn, -2.0)))
+    fn_minus2 = 1.0 / (fn * fn)  # Fn^-2 of both terms, once (sweeps evaluate RW often)
+    hump = _hump_coefficient(fn, wc, cp, variant, fn_minus2)
+    return (c_lead * wc.c2 * wc.c5 * weight) * bk.exp(
+        m_lead * bk.power(fn, _D_EXP) + hump * bk.cos(wc.lam * fn_minus2))
 
 
 def wave_resistance(fn, wc: WaveCoefficients, *, volume, cp, rho, variant="1982"):

@@ -24,12 +24,12 @@ that work done once per hull:
    the design's propeller rather than in speed: at a given J the engine's limit fixes the
    revolutions (:func:`limit_revolutions`, the inverse of
    :func:`design.engine.engine_margin` along the propeller's power law), hence the speed
-   V = n J D / (1 - w); the root is where the propeller's KT/J^2 equals the hull's thrust
-   loading (:func:`design.seaway.thrust_loading`) at that speed.  No inner solve for J, so
-   each iterate costs a few polynomial evaluations and one resistance evaluation.  Sea
+   V = n J D / (1 - w); the root is where the propeller's KT equals J^2 times the hull's
+   thrust loading (:func:`design.seaway.thrust_loading`) at that speed.  No inner solve for
+   J, so each iterate costs a few polynomial evaluations and one resistance evaluation.  Sea
    states are solved outward from the design sea state, each started from its neighbours
-   (one Newton step with an approximate slope, then secant steps, safeguarded by a
-   bracket).
+   (Newton steps with the residual's derivative, safeguarded by a bracket); a design stops
+   iterating when it has converged, so its result does not depend on the batch.
 4. **Motion limits** (METHOD 1.6): the margins (:func:`design.motion_limits.motion_margins`
    through ``SeawayModel._margins``) are scanned per hull and sea state between the speed
    floor and the highest attainable speed of that hull's designs, and every change of
@@ -76,7 +76,7 @@ DESIGN_SECANT_STEPS = 2  # the design point's second pass, after its first step
 MOTION_SCAN_POINTS = 12  # speeds scanned per hull and sea state (then bisected), as the
 # reference model scans per design
 J_TOLERANCE = 2e-6  # advance ratio: about 3e-5 m/s in speed
-J_ACCEPT_SECANT = 1e-4  # a secant step this small is the last (see attainable_speed)
+J_ACCEPT_NEWTON = 1e-4  # a Newton step this small is the last (see attainable_speed)
 NEWTON_ITERATIONS = 12
 
 
@@ -91,24 +91,26 @@ class SpeedTable:
     def weights(self, hull_index, speed):
         """Flat gather indices (4, ...) and weights (4, ...) for speeds of designs whose hull
         rows are ``hull_index`` (broadcast against ``speed``)."""
-        u = (speed - self.lo) / self.step
-        i = np.clip(np.floor(u).astype(np.intp) - 1, 0, self.nodes - 4)
-        s = u - i  # in [1, 2] inside the grid
-        base = np.asarray(hull_index) * self.nodes + i
-        w = ((s - 1.0) * (s - 2.0) * (s - 3.0) / -6.0, s * (s - 2.0) * (s - 3.0) / 2.0,
-             s * (s - 1.0) * (s - 3.0) / -2.0, s * (s - 1.0) * (s - 2.0) / 6.0)
-        return base, w
+        base, s = self._cell(hull_index, speed)
+        a, b, c = s - 1.0, s - 2.0, s - 3.0
+        ab, sc = a * b, s * c
+        return base, (ab * c * (-1.0 / 6.0), sc * b * 0.5, sc * a * -0.5, s * ab * (1.0 / 6.0))
 
     def slope_weights(self, hull_index, speed):
         """As :meth:`weights`, for the derivative with respect to speed."""
-        u = (speed - self.lo) / self.step
-        i = np.clip(np.floor(u).astype(np.intp) - 1, 0, self.nodes - 4)
-        s = u - i
-        base = np.asarray(hull_index) * self.nodes + i
+        base, s = self._cell(hull_index, speed)
         h = self.step
         w = (-(3.0 * s * s - 12.0 * s + 11.0) / (6.0 * h), (3.0 * s * s - 10.0 * s + 6.0) / (2.0 * h),
              -(3.0 * s * s - 8.0 * s + 3.0) / (2.0 * h), (3.0 * s * s - 6.0 * s + 2.0) / (6.0 * h))
         return base, w
+
+    def _cell(self, hull_index, speed):
+        """Flat index of each speed's first stencil node, and its position s in [1, 2] on
+        the stencil (4 nodes, the middle cell holding the speed; the end cells at the
+        grid's ends)."""
+        u = (speed - self.lo) * (1.0 / self.step)
+        i = np.clip(np.floor(u).astype(np.intp) - 1, 0, self.nodes - 4)
+        return np.asarray(hull_index) * self.nodes + i, u - i
 
     @staticmethod
     def gather(values, weights):
@@ -255,13 +257,14 @@ class SharedSweepModel:
         parts = self.resistance_parts(speed, weights, hull_rows, curves, h13)
         return parts[0] if self.traditional else sum(parts)
 
-    def resistance_parts(self, speed, weights, hull_rows, curves, h13):
+    def resistance_parts(self, speed, weights, hull_rows, curves, h13, waves_slope=False):
         """(calm water, fouling, wind, waves) [N] at speeds of designs: the components of
         design.seaway.resistance_in_seaway, calm water from the hull table.
 
         ``hull_rows`` index the distinct hulls (broadcast against ``speed``; None: the
         designs); ``weights`` are the hull table's for those rows; ``curves`` the
         added-resistance FroudeCurves for those points.  Traditional: calm water only.
+        ``waves_slope`` appends d(waves)/dV (the table is piecewise linear in Fn).
         """
         calm = (SpeedTable.gather(self.smooth, weights)
                 + self.appendage * self._wave_resistance(speed, hull_rows))
@@ -275,8 +278,12 @@ class SharedSweepModel:
                                allow.wind_coefficient)
         lbp = h["lbp"]
         fn = table_froude_number(speed, lbp)
-        waves = added_resistance(curves.at(fn).values, lbp, self.rho)
-        return calm, fouling, wind, waves
+        value, slope = curves.at_with_slope(fn, slope=waves_slope)
+        waves = added_resistance(value.values, lbp, self.rho)
+        if not waves_slope:
+            return calm, fouling, wind, waves
+        # Fn is proportional to V: dFn/dV = Fn / V
+        return calm, fouling, wind, waves, added_resistance(slope, lbp, self.rho) * fn / speed
 
     # -------------------------------------------------------------- design point
     def design_point(self) -> dict:
@@ -373,50 +380,23 @@ class SharedSweepModel:
         power there; and a mask of designs whose solve did not converge.
 
         Sea states are solved one after another, outward from the design sea state, each
-        started from its neighbour's advance ratio (the design point's J for the first):
-        safeguarded Newton steps with an approximate derivative (only the step uses it;
-        the root is that of the exact residual)."""
-        d = self.hmodel.diameter[self.h_of]
-        wake, t, eta_r = (design[k] for k in ("wake", "thrust_deduction", "eta_r"))
+        started from its neighbour's advance ratio (the design point's J for the first),
+        by :meth:`_solve_sea_state`."""
         pitch, rn = design["pitch_ratio"], design["reynolds"]
         a = prop._kt_coefficients(pitch, self.area_ratio, self.blades, rn)
         b = prop._kq_coefficients(pitch, self.area_ratio, self.blades, rn)
-        da, db = _derivative(a), _derivative(b)
         j0 = prop.advance_ratio_at_zero_thrust(pitch, self.area_ratio, self.blades, rn)
-        rated_p, rated_n = self.service_power, design["n"]
-        route = self.problem.route
-        kind = self.engine.kind
-
-        def residual(j, jj, curves, with_slope):
-            kt, kq = prop._horner(a, j), prop._horner(b, j)
-            n, elasticity = limit_revolutions(kind, kq, rated_p, rated_n, d, self.rho, eta_r,
-                                              self.eta_s, with_elasticity=True)
-            v = n * j * d / (1.0 - wake)
-            weights = self.table.weights(self.h_of, v)
-            h13 = route.h13_m[jj]
-            calm, fouling, wind, waves = self.resistance_parts(v, weights, None, curves, h13)
-            r = calm + fouling + wind + waves
-            loading = thrust_loading(r, v, wake, t, d, self.rho)
-            f = kt / j**2 - loading
-            if not with_slope:
-                return f, None, v, kq
-            # approximate dR/dV for the first Newton step (later steps are secant steps):
-            # the tabulated calm-water slope; fouling ~ V^2, wind ~ (V + U)^2, waves ~ V^2
-            u = wind_speed_of_fully_developed_sea(h13)
-            calm_slope = SpeedTable.gather(self.calm, self.table.slope_weights(self.h_of, v))
-            r_slope = calm_slope + 2.0 * (fouling + waves) / v + 2.0 * wind / (v + u)
-            dv_dj = v * (1.0 / j + elasticity * prop._horner(db, j) / kq)
-            dc_dj = loading * (r_slope / r - 2.0 / v) * dv_dj
-            df = (prop._horner(da, j) * j - 2.0 * kt) / j**3 - dc_dj
-            return f, df, v, kq
-
+        # what the residual needs of each design (sliced to the unconverged designs)
+        par = {"a": a, "b": b, "da": _derivative(a), "db": _derivative(b),
+               "rated_p": self.service_power, "rated_n": design["n"],
+               "d": self.hmodel.diameter[self.h_of], "hull": self.h_of,
+               **{k: design[k] for k in ("wake", "thrust_deduction", "eta_r")}}
         shape = (self.n, self.m)
         v_power, brake, converged = (np.full(shape, np.nan), np.full(shape, np.nan),
                                      np.zeros(shape, bool))
         solved = {}
-        h13_all = route.h13_m
+        h13_all = self.problem.route.h13_m
         for jj, start in _outward_order(h13_all, self.hmodel.design_h13):
-            curves = self.hmodel.sea.added.take((self.h_of, np.full(self.n, jj)))
             if start is None:
                 j = design["advance_ratio"]
             else:  # from the neighbour, extrapolated linearly in H13 from the next one
@@ -427,39 +407,82 @@ class SharedSweepModel:
                                                                       - h13_all[before])
                     j = j + slope * (h13_all[jj] - h13_all[start])
             j = np.clip(j, 0.05 * j0, 0.99 * j0)
-            lo, hi = np.zeros(self.n), j0.copy()
-            done = np.zeros(self.n, bool)
-            previous = None
-            for _ in range(NEWTON_ITERATIONS):
-                f, df, v, kq = residual(j, jj, curves, previous is None)
-                lo, hi = np.where(f > 0, j, lo), np.where(f > 0, hi, j)
-                secant = previous is not None
-                if secant:  # secant slope once two iterates are known
-                    dj = j - previous[0]
-                    use = np.abs(dj) > 1e-12
-                    df = np.where(use, (f - previous[1]) / np.where(use, dj, 1.0),
-                                  previous[2])
-                previous = (j, f, df)
-                new = j - f / df
-                bad = ~((new >= lo) & (new <= hi))  # NaN too
-                new = np.where(bad, 0.5 * (lo + hi), new)
-                step = np.abs(new - j)
-                # a secant step of size s from an iterate whose predecessor was within e of
-                # the root lands within about C s e of it (superlinear convergence): a small
-                # secant step is taken without evaluating its end
-                done = (step <= J_TOLERANCE) | (secant & ~bad & (step <= J_ACCEPT_SECANT))
-                j = new
-                if done.all():
-                    break
+            j, done = self._solve_sea_state(j, j0, par, jj)
             kq = prop._horner(b, j)  # the operating point at the accepted J
-            n = limit_revolutions(kind, kq, rated_p, rated_n, d, self.rho, eta_r, self.eta_s)
-            v = n * j * d / (1.0 - wake)
-            pd, _ = propeller_power(j, kq, v, wake, d, self.rho, eta_r)
+            n = limit_revolutions(self.engine.kind, kq, par["rated_p"], par["rated_n"],
+                                  par["d"], self.rho, par["eta_r"], self.eta_s)
+            v = n * j * par["d"] / (1.0 - par["wake"])
+            pd, _ = propeller_power(j, kq, v, par["wake"], par["d"], self.rho, par["eta_r"])
             solved[jj] = (j, start)
             v_power[:, jj], brake[:, jj], converged[:, jj] = v, pd / self.eta_s, done
         inside = (v_power >= SPEED_SEARCH_MS[0]) & (v_power <= SPEED_SEARCH_MS[1])
         failed = ~(converged & inside).all(axis=1)
         return np.where(failed[:, None], np.nan, v_power), brake, failed
+
+    def _solve_sea_state(self, j, j0, par, jj):
+        """The advance ratio at the engine's limit in sea state ``jj``, from ``j``:
+        safeguarded Newton steps (bisection of the sign bracket where a step leaves it).
+        A design stops iterating once converged -- its result does not depend on the other
+        designs of the batch -- and the work is compacted to the unconverged designs."""
+        j = np.array(j, dtype=float)
+        lo, hi = np.zeros(self.n), j0.copy()
+        done = np.zeros(self.n, bool)
+        act, p = np.arange(self.n), par  # a superset of the unconverged designs
+        curves = self.hmodel.sea.added.take((self.h_of, np.full(self.n, jj)))
+        for _ in range(NEWTON_ITERATIONS):
+            x = j[act]
+            f, df = self._residual(x, p, curves, jj)
+            lo_a = np.where(f > 0, x, lo[act])
+            hi_a = np.where(f > 0, hi[act], x)
+            new = x - f / df
+            bad = ~((new >= lo_a) & (new <= hi_a))  # NaN too
+            new = np.where(bad, 0.5 * (lo_a + hi_a), new)
+            step = np.abs(new - x)
+            # a Newton step of size s with a slope accurate to a fraction e lands within
+            # about e s + C s^2 of the root: a small step is taken without evaluating its
+            # end (J_ACCEPT_NEWTON keeps that within J_TOLERANCE)
+            ok = (step <= J_TOLERANCE) | (~bad & (step <= J_ACCEPT_NEWTON))
+            going = ~done[act]  # converged designs keep their accepted J
+            j[act] = np.where(going, new, x)
+            lo[act], hi[act] = np.where(going, lo_a, lo[act]), np.where(going, hi_a, hi[act])
+            done[act] |= going & ok
+            still = ~done[act]
+            if not still.any():
+                break
+            if still.mean() < 0.5:
+                act, curves = act[still], curves.take(still)
+                p = {k: ([c[still] if np.ndim(c) else c for c in v] if isinstance(v, list)
+                         else v[still]) for k, v in p.items()}
+        return j, done
+
+    def _residual(self, j, p, curves, jj):
+        """f(J) = KT - J^2 times the hull's thrust loading at the engine limit's speed,
+        and df/dJ: exact but for the calm-water slope, which is the hull table's (its
+        interpolant's derivative, within about 1e-2 of the humps' slope).  ``p``: the
+        designs' parameters (see attainable_speed)."""
+        kt, kq = prop._horner(p["a"], j), prop._horner(p["b"], j)
+        d, wake, t = p["d"], p["wake"], p["thrust_deduction"]
+        n, elasticity = limit_revolutions(self.engine.kind, kq, p["rated_p"], p["rated_n"], d,
+                                          self.rho, p["eta_r"], self.eta_s,
+                                          with_elasticity=True)
+        v = n * j * d / (1.0 - wake)
+        rows = None if j.size == self.n else p["hull"]  # None: every design (gathered once)
+        h13 = self.problem.route.h13_m[jj]
+        calm, fouling, wind, waves, waves_slope = self.resistance_parts(
+            v, self.table.weights(p["hull"], v), rows, curves, h13, waves_slope=True)
+        r = calm + fouling + wind + waves
+        loading = thrust_loading(r, v, wake, t, d, self.rho)
+        # KT(J) - J^2 c(V(J)): the propeller curve against the loading parabola, far less
+        # curved in J than KT/J^2 - c (Newton converges from farther away)
+        f = kt - j * j * loading
+        # fouling ~ V^2 and wind ~ (V + U)^2 exactly (design.resistance)
+        u = wind_speed_of_fully_developed_sea(h13)
+        calm_slope = SpeedTable.gather(self.calm, self.table.slope_weights(p["hull"], v))
+        r_slope = calm_slope + 2.0 * fouling / v + 2.0 * wind / (v + u) + waves_slope
+        dv_dj = v * (1.0 / j + elasticity * prop._horner(p["db"], j) / kq)
+        dc_dj = loading * (r_slope / r - 2.0 / v) * dv_dj
+        df = prop._horner(p["da"], j) - 2.0 * j * loading - j * j * dc_dj
+        return f, df
 
     def speed_with_motion_limits(self, v_power):
         """(speed, binding index or -1, violated at the floor, margin at the floor) per

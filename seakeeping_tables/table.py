@@ -17,7 +17,7 @@ the table passes unflagged.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
@@ -197,24 +197,76 @@ class SeakeepingTable:
         makes a later search over speed a 1-D interpolation (the speed loops of the ship
         model evaluate many speeds per design and sea state).
         """
-        grid, ordered, froude = self._curve_grid(quantity, station)
+        (curves,) = self.froude_curve_set([(quantity, station)], lb=lb, bt=bt, cb=cb,
+                                          h13_over_lbp=h13_over_lbp, extrapolate=extrapolate)
+        return curves
+
+    def froude_curve_set(self, requests, *, lb, bt, cb, h13_over_lbp,
+                         extrapolate: bool = False) -> list[FroudeCurves]:
+        """:meth:`froude_curves` of several (quantity, station) requests at the same query
+        points.  Requests whose grids share their axes are interpolated together, as one
+        array with the requests side by side (the ship model needs seven curves of every
+        hull and sea state: one gather of the cell corners instead of seven)."""
         query = np.broadcast_arrays(*(np.asarray(q, dtype=float)
                                       for q in (lb, bt, cb, h13_over_lbp)))
-        weights, outside = self._weights(grid, _CURVE_AXES, query, extrapolate)
-        # missing cells are caught here, once: the curves' later 1-D interpolations in
-        # Froude number (many per design) then cannot meet any
-        values = _checked(_multilinear(ordered, weights), quantity, self.name, False)
-        return FroudeCurves(quantity, self.name, froude, values, outside, extrapolate)
+        out: dict[int, FroudeCurves] = {}
+        for group in self._curve_groups(tuple(requests)):
+            weights, outside = self._weights(group.grid, _CURVE_AXES, query, extrapolate)
+            values = _multilinear(group.stacked, weights)  # query + (froude, columns)
+            for k, (quantity, _), shape, columns in zip(group.positions, group.requests,
+                                                        group.shapes, group.columns):
+                # missing cells are caught here, once: the curves' later 1-D
+                # interpolations in Froude number (many per design) then cannot meet any
+                part = values[..., columns].reshape(values.shape[:-1] + shape)
+                part = _checked(np.ascontiguousarray(part), quantity, self.name, False)
+                out[k] = FroudeCurves(quantity, self.name, group.froude, part, outside,
+                                      extrapolate)
+        return [out[k] for k in range(len(requests))]
 
-    def _curve_grid(self, quantity: str, station):
-        """The grid with the Froude axis last, as one contiguous array (cached: a sweep
-        makes curves of the same quantities for every chunk)."""
-        key = (quantity, station)
-        if key not in self._curve_cache:
+    def _curve_groups(self, requests: tuple) -> list[_CurveGroup]:
+        """The requests grouped by identical grid axes (the sample table's accelerations
+        stop at a lower Froude number than its other quantities), each group's grids with
+        the Froude axis after the curve axes and the requests side by side on a last axis,
+        as one contiguous array.  Cached: a sweep makes the same curves for every chunk."""
+        if requests in self._curve_cache:
+            return self._curve_cache[requests]
+        groups: list[_CurveGroup] = []
+        for k, (quantity, station) in enumerate(requests):
             grid = self._grid(quantity, station)
-            ordered = np.ascontiguousarray(grid.transpose(*_CURVE_AXES, "froude", ...).values)
-            self._curve_cache[key] = (grid, ordered, grid["froude"].values)
-        return self._curve_cache[key]
+            axes = [grid[a].values for a in (*_CURVE_AXES, "froude")]
+            for g in groups:
+                if all(np.array_equal(a, b) for a, b in zip(axes, g.axes)):
+                    break
+            else:
+                g = _CurveGroup(grid, axes)
+                groups.append(g)
+            ordered = grid.transpose(*_CURVE_AXES, "froude", ...).values
+            start = sum(p.shape[-1] for p in g.parts)
+            g.parts.append(ordered.reshape(ordered.shape[:5] + (-1,)))
+            g.positions.append(k)
+            g.requests.append((quantity, station))
+            g.shapes.append(ordered.shape[5:])
+            g.columns.append(slice(start, start + g.parts[-1].shape[-1]))
+        for g in groups:
+            g.stacked = np.ascontiguousarray(np.concatenate(g.parts, axis=-1))
+            g.froude, g.parts = g.axes[-1], []
+        self._curve_cache[requests] = groups
+        return groups
+
+
+@dataclass
+class _CurveGroup:
+    """Requests of :meth:`SeakeepingTable.froude_curve_set` on the same axes."""
+
+    grid: xr.DataArray  # the first request's grid (its axes are the group's)
+    axes: list
+    parts: list = field(default_factory=list)
+    positions: list = field(default_factory=list)  # index of each request in the call
+    requests: list = field(default_factory=list)
+    shapes: list = field(default_factory=list)  # trailing (station) shape of each
+    columns: list = field(default_factory=list)  # its slice of the last axis of stacked
+    stacked: np.ndarray | None = None
+    froude: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -237,40 +289,92 @@ class FroudeCurves:
         return FroudeCurves(self.quantity, self.table_name, self.froude_nodes,
                             self.values[mask], self.extrapolated[mask], self.extrapolate)
 
-    def at(self, froude) -> Interpolated:
-        """Linear interpolation in Froude number; froude broadcasts against the query
-        shape with any number of trailing axes (e.g. many trial speeds per point)."""
+    def weights(self, froude) -> FroudeWeights:
+        """Where ``froude`` lies on the Froude nodes (broadcast against the query shape
+        with any number of trailing axes, e.g. many trial speeds per point): computed once,
+        the same weights serve every curve of the same query points and nodes (see
+        :func:`interpolate_curves`)."""
         nodes = self.froude_nodes
         lead = self.extrapolated.ndim
-        trailing_station = self.values.ndim - lead - 1
         froude = np.asarray(froude, dtype=float)
         extra = froude.ndim - lead
         if extra < 0:
             froude = froude.reshape(froude.shape + (1,) * -extra)
             extra = 0
-        w = _axis_weights(nodes, froude)
+        w = _axis_weights(nodes, froude, exact_nodes=False)
         if w.beyond.any() and not self.extrapolate:
             bad = froude[w.beyond]
             raise OutOfRangeError(
                 f"froude = {bad.min():.4g} ... {bad.max():.4g} lies outside the seakeeping "
                 f"table {self.table_name!r} (froude {nodes[0]:.4g} ... {nodes[-1]:.4g}); "
                 "allow flagged extrapolation to go on")
-        # Gather the two bracketing nodes with one fancy index: values viewed as
-        # (points, nF, stations...), rows broadcast over the trial axes.
-        # (flat index row * nF + node into values viewed as (points * nF, stations...))
-        lead_shape = self.values.shape[:lead]
-        n_froude = nodes.size
+        # Row of the lower node in the values viewed as (points * nF, stations...): the
+        # two bracketing nodes are then gathered with one fancy index each.
+        lead_shape = self.extrapolated.shape
+        rows = np.arange(0, int(np.prod(lead_shape, dtype=int)) * nodes.size, nodes.size)
+        index = rows.reshape(lead_shape + (1,) * extra) + w.index
+        flag = self.extrapolated.reshape(lead_shape + (1,) * extra) | w.beyond
+        frac = np.broadcast_to(w.frac, index.shape)
+        widths = np.diff(nodes)
+        width = widths[0] if np.all(widths == widths[0]) \
+            else np.broadcast_to(widths[w.index], index.shape)  # uniform nodes: one width
+        return FroudeWeights(nodes, lead_shape, index, frac, width, flag)
+
+    def at(self, froude, weights: FroudeWeights | None = None) -> Interpolated:
+        """Linear interpolation in Froude number (see :meth:`weights`; ``weights``, if
+        given, must be those of ``froude``)."""
+        return self.at_with_slope(froude, weights, slope=False)[0]
+
+    def at_with_slope(self, froude, weights: FroudeWeights | None = None, slope=True):
+        """(:meth:`at`, d(value)/d(Froude number)): the slope of each point's cell, zero
+        where an extrapolated value is held at zero; None unless ``slope``."""
+        if weights is None or not weights.fits(self):
+            weights = self.weights(froude)
+        lead = self.extrapolated.ndim
+        trailing = (1,) * (self.values.ndim - lead - 1)  # stations
         flat = self.values.reshape((-1,) + self.values.shape[lead + 1:])
-        rows = np.arange(0, flat.shape[0], n_froude).reshape(lead_shape + (1,) * extra)
-        index = rows + w.index
-        shape = index.shape
-        lower, upper = flat[index], flat[index + 1]
-        frac = np.broadcast_to(w.frac, shape).reshape(shape + (1,) * trailing_station)
-        values = lower + frac * (upper - lower)
+        index = weights.index
+        lower = flat[index]
+        rise = flat[index + 1] - lower
+        values = lower + weights.frac.reshape(index.shape + trailing) * rise
+        width = weights.width if np.ndim(weights.width) == 0 \
+            else weights.width.reshape(index.shape + trailing)
+        gradient = rise / width if slope else None
         if self.extrapolate:  # as in _checked: RMS values and mean resistance are >= 0
+            if slope:
+                gradient = np.where(values > 0.0, gradient, 0.0)
             values = np.maximum(values, 0.0)
-        flag = self.extrapolated.reshape(self.extrapolated.shape + (1,) * extra) | w.beyond
-        return Interpolated(values, flag)
+        return Interpolated(values, weights.extrapolated), gradient
+
+
+@dataclass(frozen=True)
+class FroudeWeights:
+    """The Froude-axis cells of query points (:meth:`FroudeCurves.weights`)."""
+
+    nodes: np.ndarray
+    lead_shape: tuple
+    index: np.ndarray  # flat row of the lower node
+    frac: np.ndarray
+    width: np.ndarray | float  # of the cell in Froude number (a float: uniform nodes)
+    extrapolated: np.ndarray  # beyond the table in any axis
+
+    def fits(self, curves: FroudeCurves) -> bool:
+        return (curves.froude_nodes is self.nodes
+                or np.array_equal(curves.froude_nodes, self.nodes)) \
+            and curves.extrapolated.shape == self.lead_shape
+
+
+def interpolate_curves(curves, froude) -> list[Interpolated]:
+    """:meth:`FroudeCurves.at` of several curves at the same Froude numbers, the weights
+    computed once per distinct set of nodes."""
+    out, weights = [], []
+    for c in curves:
+        w = next((w for w in weights if w.fits(c)), None)
+        if w is None:
+            w = c.weights(froude)
+            weights.append(w)
+        out.append(c.at(froude, w))
+    return out
 
 
 def _checked(values: np.ndarray, quantity: str, name: str, extrapolate: bool) -> np.ndarray:
@@ -292,7 +396,10 @@ class _AxisWeights:
     single: bool  # axis with one value: held constant
 
 
-def _axis_weights(grid: np.ndarray, q: np.ndarray) -> _AxisWeights:
+def _axis_weights(grid: np.ndarray, q: np.ndarray, exact_nodes: bool = True) -> _AxisWeights:
+    """Cell and position of each query on one axis.  ``exact_nodes``: a query on a node gets
+    that node's value exactly (else to round-off, with fewer operations: the speed
+    searches' Froude lookups)."""
     if grid.size == 1:
         # One hull on this axis: the non-dimensional value is used as is, flagged unless the
         # query is that hull to 0.1 % (ratios computed from printed dimensions, e.g. the
@@ -300,9 +407,22 @@ def _axis_weights(grid: np.ndarray, q: np.ndarray) -> _AxisWeights:
         beyond = ~np.isclose(q, grid[0], rtol=SINGLE_HULL_TOLERANCE, atol=0.0)
         zeros = np.zeros(q.shape, dtype=np.intp)
         return _AxisWeights(zeros, np.zeros(q.shape), beyond, True)
-    tol = 1e-9 * (grid[-1] - grid[0])
-    beyond = (q < grid[0] - tol) | (q > grid[-1] + tol)
-    index = np.clip(np.searchsorted(grid, q, side="right") - 1, 0, grid.size - 2)
+    lo, hi = grid[0], grid[-1]
+    tol = 1e-9 * (hi - lo)
+    beyond = (q < lo - tol) | (q > hi + tol)
+    step = (hi - lo) / (grid.size - 1)
+    if np.all(np.abs(np.diff(grid) - step) <= 1e-12 * step):
+        # uniform nodes (the regenerated table's Froude and H13/LBP axes): the cell is
+        # found by division, with no search (the ship model's speed loops do this often)
+        u = (q - lo) * (1.0 / step)
+        index = np.fmin(np.fmax(np.floor(u), 0.0), grid.size - 2).astype(np.intp)  # NaN -> 0
+        if not exact_nodes:
+            return _AxisWeights(index, u - index, beyond, False)
+        # division round-off can put a query on a node one cell low: the searched cell
+        # (grid[i] <= q) is restored, so that the nodes' values are reproduced exactly
+        index += (q >= grid[index + 1]) & (index < grid.size - 2)
+    else:
+        index = np.clip(np.searchsorted(grid, q, side="right") - 1, 0, grid.size - 2)
     frac = (q - grid[index]) / (grid[index + 1] - grid[index])
     return _AxisWeights(index, frac, beyond, False)
 

@@ -88,6 +88,19 @@ def test_shared_evaluator_agrees_with_the_reference_model(traditional):
     assert (a["feasible"] == b["feasible"]).all()
 
 
+def test_shared_evaluator_speeds_do_not_depend_on_the_batch():
+    # each design's design-point and attainable-speed solves stop on its own convergence:
+    # a design gets the same figures in any chunk (what a resumed or redistributed sweep needs)
+    from optimisers.problem import load_problem
+
+    problem = load_problem(LINER)
+    designs = _liner_designs(problem, n_hulls=4)
+    full = evaluate_batch(problem, designs)
+    some = evaluate_batch(problem, designs.iloc[::5].reset_index(drop=True))
+    cols = [c for c in full if c.startswith("speed_resistance_only_kn")] + ["design_speed_kn"]
+    np.testing.assert_array_equal(full.iloc[::5][cols].to_numpy(), some[cols].to_numpy())
+
+
 def test_feasibility_reasons_on_constructed_designs():
     # ship A's form (T 7.68 m; GM 0.06 B) passes a 8 m draft limit and GM >= 0.06 B
     p = problem_of(small(**{"constraints": {"max_draft_m": 8.0, "min_average_speed_kn": 18.0,

@@ -147,6 +147,21 @@ def test_operating_point_meets_loading_curve():
         assert ((j > 0) & (j < bp.advance_ratio_at_zero_thrust(pd, ae, z, rn))).all()
 
 
+def test_operating_point_for_loading_is_the_three_functions_together():
+    rng = np.random.default_rng(4)
+    c = 10 ** rng.uniform(-2, 1.5, 500)
+    pd = rng.uniform(0.5, 1.4, 500)
+    rn = 10 ** rng.uniform(6.31, 9.3, 500)
+    op = bp.operating_point_for_loading(c, pd, 0.55, 4, rn)
+    j = bp.advance_ratio_for_loading(c, pd, 0.55, 4, rn)
+    np.testing.assert_array_equal(op.advance_ratio, j)
+    np.testing.assert_allclose(op.thrust_coefficient, bp.thrust_coefficient(j, pd, 0.55, 4, rn),
+                               rtol=1e-13, atol=1e-15)
+    np.testing.assert_allclose(op.torque_coefficient, bp.torque_coefficient(j, pd, 0.55, 4, rn),
+                               rtol=1e-13, atol=1e-15)
+    assert np.abs(op.thrust_coefficient - c * j**2).max() <= 1e-10
+
+
 def test_operating_point_broadcasts_and_zero_loading_gives_zero_thrust():
     c = np.array([[0.0], [0.5], [2.0]])
     pd = np.array([0.7, 1.0, 1.3])

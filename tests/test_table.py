@@ -70,6 +70,50 @@ def test_froude_curves_agree_with_direct_interpolation(sample_table):
     np.testing.assert_allclose(curves.at(fn).values, direct.values, rtol=1e-12)
 
 
+def test_curve_set_equals_the_curves_one_by_one(sample_table):
+    # the sample's accelerations stop at Fn 0.25, its other quantities at 0.30: two groups
+    requests = [("added_resistance_1e3_over_rho_g_lbp3", None), ("acceleration_rms_over_g", 15),
+                ("acceleration_rms_over_g", None), ("relative_motion_rms_over_lbp", 2)]
+    h = np.array([[0.02, 0.05, 0.09]])
+    together = sample_table.froude_curve_set(requests, **HULL, h13_over_lbp=h)
+    for (quantity, station), curves in zip(requests, together):
+        alone = sample_table.froude_curves(quantity, **HULL, station=station, h13_over_lbp=h)
+        np.testing.assert_allclose(curves.values, alone.values, rtol=1e-14, atol=0)
+        np.testing.assert_array_equal(curves.froude_nodes, alone.froude_nodes)
+        direct = sample_table.interpolate(quantity, **HULL, station=station, froude=0.17,
+                                          h13_over_lbp=h)
+        np.testing.assert_allclose(curves.at(np.full(h.shape, 0.17)).values, direct.values,
+                                   rtol=1e-12)
+    assert together[1].froude_nodes[-1] < together[0].froude_nodes[-1]
+
+
+def test_curve_slope_is_the_cells_slope(sample_table):
+    curves = sample_table.froude_curves("added_resistance_1e3_over_rho_g_lbp3", **HULL,
+                                        h13_over_lbp=np.array([0.03, 0.06]))
+    fn = np.array([[0.12, 0.18, 0.26], [0.11, 0.21, 0.29]])
+    value, slope = curves.at_with_slope(fn)
+    eps = 1e-7  # inside a cell the interpolant is linear: a difference is exact
+    ahead = curves.at(fn + eps).values
+    np.testing.assert_allclose(slope, (ahead - value.values) / eps, rtol=1e-6)
+    np.testing.assert_array_equal(value.values, curves.at(fn).values)
+
+
+def test_uniform_axis_lookup_matches_the_search():
+    from seakeeping_tables.table import _axis_weights
+
+    grid = np.linspace(0.0, 0.35, 15)  # the regenerated table's Froude nodes
+    q = np.concatenate([np.random.default_rng(2).uniform(-0.05, 0.4, 1000), grid])
+    searched = np.clip(np.searchsorted(grid, q, side="right") - 1, 0, grid.size - 2)
+    position = searched + (q - grid[searched]) / (grid[searched + 1] - grid[searched])
+    for exact in (True, False):
+        w = _axis_weights(grid, q, exact_nodes=exact)
+        np.testing.assert_allclose(w.index + w.frac, position, rtol=0, atol=1e-12)
+        np.testing.assert_array_equal(w.beyond, (q < 0.0) | (q > 0.35 + 1e-12))
+    on_nodes = _axis_weights(grid, grid)  # exact: each node's own cell, position 0
+    np.testing.assert_array_equal(on_nodes.index, np.minimum(np.arange(15), 13))
+    assert (on_nodes.frac[:-1] == 0.0).all() and on_nodes.frac[-1] == 1.0
+
+
 def test_unknown_station_and_quantity(sample_table):
     with pytest.raises(OutOfRangeError, match="station 7"):
         sample_table.interpolate("acceleration_rms_over_g", **HULL, froude=0.2,
