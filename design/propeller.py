@@ -20,6 +20,7 @@ numpy arrays only: they are the numpy boundary of the module.
 from __future__ import annotations
 
 import csv
+import functools
 import math
 from importlib import resources
 from typing import NamedTuple
@@ -134,6 +135,9 @@ def _log_reynolds(reynolds):
 
 def _j_coefficients(poly: _Polynomial, pitch_ratio, area_ratio, blades, log_rn=None):
     """[a0, a1, ...] such that the polynomial equals sum a_s J^s (broadcast over geometry)."""
+    if _one_geometry(pitch_ratio, area_ratio, blades, log_rn):
+        return _j_coefficients_one_geometry(poly, pitch_ratio, float(area_ratio),
+                                            float(blades), log_rn)
     pd = _Powers(_operand(pitch_ratio))
     factors = (_Powers(_operand(area_ratio)), _Powers(_operand(blades)),
                _Powers(log_rn) if log_rn is not None else None)
@@ -159,6 +163,55 @@ def _j_coefficients(poly: _Polynomial, pitch_ratio, area_ratio, blades, log_rn=N
             a = a + (w if t == 0 else w * pd[t])
         coefficients.append(a)
     return coefficients
+
+
+def _one_geometry(pitch_ratio, area_ratio, blades, log_rn) -> bool:
+    """Numpy arrays of P/D (and log Rn) for one blade count and area ratio: a sweep's case."""
+    if bk.is_casadi(pitch_ratio, area_ratio, blades, log_rn):
+        return False
+    return (np.ndim(area_ratio) == 0 and np.ndim(blades) == 0 and np.ndim(pitch_ratio) > 0
+            and (log_rn is None or np.shape(log_rn) == np.shape(pitch_ratio)))
+
+
+@functools.lru_cache(maxsize=64)
+def _collapsed(poly: _Polynomial, area_ratio: float, blades: float, with_rn: bool):
+    """The polynomial's coefficients for one geometry: C[s, t, w] of J^s (P/D)^t L^w, the
+    (AE/A0)^u Z^v factors multiplied in (the terms of ``poly``, summed in their order)."""
+    terms = [(s, t, c, key) for s, groups in enumerate(poly.by_s) for t, tt in groups
+             for c, key in tt]
+    shape = (len(poly.by_s), 1 + max(t for _, t, _, _ in terms),
+             1 + max(key[2] for *_, key in terms))
+    out = np.zeros(shape)
+    for s, t, c, (u, v, w) in terms:
+        if w and not with_rn:
+            continue
+        out[s, t, w] += c * area_ratio**u * blades**v
+    return out
+
+
+def _j_coefficients_one_geometry(poly, pitch_ratio, area_ratio, blades, log_rn):
+    """:func:`_j_coefficients` for arrays of P/D (and L) at one (AE/A0, Z), as two small
+    tensor contractions instead of one array operation per term: the same sums, to
+    round-off (tests/test_propeller.py compares the two)."""
+    c = _collapsed(poly, area_ratio, blades, log_rn is not None)  # (S, T, W)
+    pd = np.asarray(pitch_ratio, dtype=float)
+    powers = _power_rows(pd.reshape(-1), c.shape[1])
+    if log_rn is None or c.shape[2] == 1:
+        by_t = np.broadcast_to(c[..., 0][..., None], c.shape[:2] + (pd.size,))
+    else:
+        lp = _power_rows(np.asarray(log_rn, dtype=float).reshape(-1), c.shape[2])
+        by_t = (c.reshape(-1, c.shape[2]) @ lp).reshape(c.shape[:2] + (pd.size,))
+    a = np.einsum("stn,tn->sn", by_t, powers)
+    return [row.reshape(pd.shape) for row in a]
+
+
+def _power_rows(x, k):
+    """Rows x^0 ... x^(k-1) of a flat array."""
+    out = np.empty((k, x.size))
+    out[0] = 1.0
+    for i in range(1, k):
+        np.multiply(out[i - 1], x, out=out[i])
+    return out
 
 
 def _horner(coefficients, j):

@@ -45,18 +45,21 @@ class OptimumPitchTable:
         caller's solve may try such points; the final operating point is checked)."""
         log_c = np.clip(np.log(np.asarray(kt_over_j2, dtype=float)), self.log_c[0], self.log_c[-1])
         # Linear in log(c): the optimum P/D has kinks where it meets a bound, and a spline
-        # would overshoot the bounds there.
-        k = np.minimum(((log_c - self.log_c[0]) / self._step).astype(np.intp), self.log_c.size - 2)
-        w = ((log_c - self.log_c[k]) / self._step)[..., None]
-        at_nodes = self.pitch_ratio[k] * (1.0 - w) + self.pitch_ratio[k + 1] * w
+        # would overshoot the bounds there.  Both axes are uniform: cells by division.
+        u = (log_c - self.log_c[0]) / self._step
+        k = np.minimum(u.astype(np.intp), self.log_c.size - 2)
+        w = u - k
         if reynolds is None:
-            return np.clip(at_nodes[..., 0], *self.bounds)
+            column = self.pitch_ratio[:, 0]
+            return np.clip(column[k] * (1.0 - w) + column[k + 1] * w, *self.bounds)
         x = np.clip(np.log10(np.asarray(reynolds, dtype=float)), _LOG_RN[0], _LOG_RN[-1])
-        x = np.broadcast_to(x, log_c.shape)
-        i = np.clip(np.searchsorted(_LOG_RN, x, side="right") - 1, 0, _LOG_RN.size - 2)
-        t = (x - _LOG_RN[i]) / (_LOG_RN[i + 1] - _LOG_RN[i])
-        lower = np.take_along_axis(at_nodes, i[..., None], axis=-1)[..., 0]
-        upper = np.take_along_axis(at_nodes, i[..., None] + 1, axis=-1)[..., 0]
+        v = (x - _LOG_RN[0]) / (_LOG_RN[1] - _LOG_RN[0])
+        i = np.minimum(v.astype(np.intp), _LOG_RN.size - 2)
+        t = v - i
+        flat = self.pitch_ratio.reshape(-1)
+        row = k * _LOG_RN.size + i  # (k, i) of the (loading, Reynolds) table
+        lower = flat[row] * (1.0 - w) + flat[row + _LOG_RN.size] * w  # at Rn node i
+        upper = flat[row + 1] * (1.0 - w) + flat[row + 1 + _LOG_RN.size] * w  # node i + 1
         return np.clip(lower + t * (upper - lower), *self.bounds)
 
 

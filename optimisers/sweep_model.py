@@ -521,29 +521,34 @@ class SharedSweepModel:
                                                             np.where(down, hi, lo))), axis=-1)
         is_down = change & ok[..., :-1]
         last_down = np.maximum.accumulate(np.where(is_down, np.arange(K - 1), -1), axis=-1)
-        # per design and sea state
-        h = np.broadcast_to(self.h_of[:, None], v_power.shape)
-        jj = np.broadcast_to(np.arange(m), v_power.shape)
+        # per design and sea state: flat indices into the (hull, sea state[, cell]) arrays
+        # (one index array instead of three: the gathers below are the costly part)
+        cell = (self.h_of[:, None] * m + np.arange(m)) * (K - 1)  # first cell's, (n, m)
         vp = np.where(finite, v_power, floor_speed)
-        span = top[h, jj] - floor_speed
+        span = top.reshape(-1)[cell // (K - 1)] - floor_speed
         u = np.where(span > 0, (vp - floor_speed) / np.where(span > 0, span, 1.0), 0.0)
         k = np.clip(np.floor(u * (K - 1)).astype(np.intp), 0, K - 2)
-        c = cross[h, jj, k]
-        ok_lo, ok_hi = ok[h, jj, k], ok[h, jj, k + 1]
+        at_k = cell + k
+        cross, bind, last_down = cross.reshape(-1), bind.reshape(-1), last_down.reshape(-1)
+        c = cross[at_k]
+        ok_flat = ok.reshape(-1)  # K nodes a row, not K - 1 cells
+        node = at_k + cell // (K - 1)
+        ok_lo, ok_hi = ok_flat[node], ok_flat[node + 1]
         ok_at = np.where(np.isnan(c), ok_lo, np.where(vp < c, ok_lo, ok_hi))
-        ok_at = np.where(u <= 0, ok[h, jj, 0], ok_at)
+        ok_at = np.where(u <= 0, ok_flat[node - k], ok_at)
         speed = np.where(ok_at, vp, np.nan)
         binding = np.full(v_power.shape, -1)
         here = ~ok_at & ok_lo & ~np.isnan(c) & (c < vp)  # a limit binds in this cell
         speed = np.where(here, c, speed)
-        binding = np.where(here, bind[h, jj, k], binding)
-        below = np.where(k > 0, last_down[h, jj, np.maximum(k - 1, 0)], -1)
+        binding = np.where(here, bind[at_k], binding)
+        below = np.where(k > 0, last_down[cell + np.maximum(k - 1, 0)], -1)
         use = ~ok_at & ~here & (below >= 0)
-        speed = np.where(use, cross[h, jj, np.maximum(below, 0)], speed)
-        binding = np.where(use, bind[h, jj, np.maximum(below, 0)], binding)
+        lower = cell + np.maximum(below, 0)
+        speed = np.where(use, cross[lower], speed)
+        binding = np.where(use, bind[lower], binding)
         violated = ~ok_at & ~here & ~use
         speed = np.where(violated, floor_speed, speed)
-        binding = np.where(violated, floor_binding[h, jj], binding)
+        binding = np.where(violated, floor_binding.reshape(-1)[cell // (K - 1)], binding)
         slow = finite & (v_power < floor_speed)  # below the floor: the model keeps V_power
         return (np.where(slow, v_power, np.where(finite, speed, np.nan)), binding, violated,
                 floor_margin, slow)

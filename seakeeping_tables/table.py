@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import xarray as xr
+from scipy import sparse
 
 from design.errors import OutOfRangeError, UserError
 
@@ -428,10 +429,16 @@ def _axis_weights(grid: np.ndarray, q: np.ndarray, exact_nodes: bool = True) -> 
 
 
 def _multilinear(values: np.ndarray, weights: list[_AxisWeights]) -> np.ndarray:
-    """Sum over the 2^d cell corners; trailing axes of ``values`` (stations) ride along."""
+    """Sum over the 2^d cell corners; trailing axes of ``values`` (stations, or a curve's
+    Froude nodes) ride along.
+
+    The corner weights of all points form a sparse matrix (points x table nodes, 2^d
+    entries a row) applied to the table in one product: several times faster than
+    gathering each corner's trailing block when those blocks are long."""
     n_axes = len(weights)
-    trailing = values.ndim - n_axes
-    result = 0.0
+    lead, trailing = values.shape[:n_axes], values.shape[n_axes:]
+    shape = np.broadcast_shapes(*(np.shape(w.index) for w in weights))
+    columns, entries = [], []
     for corner in range(1 << n_axes):
         index, weight = [], 1.0
         for k, w in enumerate(weights):
@@ -444,11 +451,15 @@ def _multilinear(values: np.ndarray, weights: list[_AxisWeights]) -> np.ndarray:
             index.append(w.index + upper)
             weight = weight * (w.frac if upper else 1.0 - w.frac)
         else:
-            picked = values[tuple(index)]
-            if trailing:
-                weight = np.asarray(weight)[(...,) + (None,) * trailing]
-            result = result + weight * picked
-    return np.asarray(result)
+            flat = np.ravel_multi_index(tuple(np.broadcast_to(i, shape) for i in index), lead)
+            columns.append(flat.reshape(-1))
+            entries.append(np.broadcast_to(weight, shape).reshape(-1))
+    n = int(np.prod(shape, dtype=int))
+    rows = np.tile(np.arange(n), len(columns))
+    matrix = sparse.csr_matrix((np.concatenate(entries), (rows, np.concatenate(columns))),
+                               shape=(n, int(np.prod(lead, dtype=int))))
+    table = values.reshape(matrix.shape[1], -1)
+    return np.asarray(matrix @ table).reshape(shape + trailing)
 
 
 def _trim_missing(array: xr.DataArray) -> xr.DataArray:

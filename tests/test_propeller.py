@@ -162,6 +162,22 @@ def test_operating_point_for_loading_is_the_three_functions_together():
     assert np.abs(op.thrust_coefficient - c * j**2).max() <= 1e-10
 
 
+def test_one_geometry_reduction_equals_the_term_by_term_sums():
+    # a sweep's P/D and Rn arrays at one (AE/A0, Z) take the collapsed path; geometry arrays
+    # take the general one: the same polynomial either way
+    rng = np.random.default_rng(5)
+    pd = rng.uniform(0.5, 1.4, (30, 7))
+    rn = 10 ** rng.uniform(6.31, 9.3, (30, 7))
+    for reynolds in (None, rn):
+        for f in (bp._kt_coefficients, bp._kq_coefficients):
+            fast = f(pd, 0.62, 5, reynolds)
+            general = f(pd, np.full(pd.shape, 0.62), np.full(pd.shape, 5.0), reynolds)
+            assert len(fast) == len(general)
+            for a, b in zip(fast, general):
+                assert a.shape == pd.shape
+                np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-15)
+
+
 def test_operating_point_broadcasts_and_zero_loading_gives_zero_thrust():
     c = np.array([[0.0], [0.5], [2.0]])
     pd = np.array([0.7, 1.0, 1.3])
