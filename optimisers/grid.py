@@ -5,16 +5,26 @@
 - :func:`evaluate_chunk` is a pure function of the problem and the chunk's index (and its
   size): chunk k holds designs ``k * size ... (k + 1) * size - 1``, so the same sweep can be
   spread over workers or a distributed engine chunk by chunk.
-- :func:`run_sweep` evaluates the chunks in order and appends each finished chunk to a CSV
-  file at once (one write, flushed and fsync'ed), then records it in a small JSON ledger
-  beside the file (``<out>.ledger.json``, replaced atomically) with the byte length the
-  CSV had after that chunk.  On restart the ledger says which chunks are on disk; anything
-  the CSV holds beyond the last recorded chunk (a chunk being written when the sweep was
-  killed) is cut off and that chunk is redone.  The ledger also holds a fingerprint of the
-  study, so a file made by another study (or chunk size) is never resumed.
-- The returned DataFrame is always read back from the CSV (floats written as their shortest
-  exact representation and read back exactly), so an interrupted and resumed sweep returns
-  exactly the frame of an uninterrupted one.
+- :func:`run_sweep` evaluates the chunks in order and puts each finished chunk on disk at
+  once, then records it in a small JSON ledger (replaced atomically).  Two formats, by the
+  output's suffix:
+
+  * ``.parquet`` (the default of ``seadesign sweep``): a directory holding one Parquet file
+    per chunk (``part-000000.parquet`` ...), each written under a temporary name, fsync'ed
+    and renamed, and the ledger ``_ledger.json``.  Binary floats are exact, the columns keep
+    their types, and writing costs a few per cent of the evaluation (a CSV chunk of 8,000
+    designs takes about ten times as long to format as to evaluate).
+  * ``.csv``: one file, each chunk appended in one write (flushed and fsync'ed); the ledger
+    beside it (``<out>.ledger.json``) holds the byte length the file had after each chunk,
+    and anything beyond the last recorded chunk (a chunk being written when the sweep was
+    killed) is cut off on restart.  Floats are written as their shortest exact
+    representation and read back exactly.
+
+  On restart the ledger says which chunks are on disk and the rest are evaluated; the
+  ledger also holds a fingerprint of the study, so output made by another study (or chunk
+  size) is never resumed.
+- The returned DataFrame is always read back from disk, so an interrupted and resumed
+  sweep returns exactly the frame of an uninterrupted one.
 """
 
 from __future__ import annotations
@@ -99,50 +109,157 @@ def fingerprint(problem: DesignProblem, chunk_size: int, traditional: bool) -> s
 def run_sweep(problem: DesignProblem, out_path: str | Path, chunk_size: int | None = None,
               resume: bool = True, progress: bool = True, traditional: bool = False,
               after_chunk: Callable[[int], None] | None = None) -> pd.DataFrame:
-    """Evaluate the whole grid into ``out_path`` (CSV), resuming from what is on disk.
+    """Evaluate the whole grid into ``out_path`` (``.parquet``: a directory of chunk files;
+    ``.csv``: one file), resuming from what is on disk.
 
-    ``resume=False`` starts afresh (the file is overwritten).  ``after_chunk(k)`` is called
+    ``resume=False`` starts afresh (the output is overwritten).  ``after_chunk(k)`` is called
     after chunk k is safely on disk (tests use it to interrupt a sweep).  Returns the full
-    DataFrame, read back from the file.
+    DataFrame, read back from disk.
     """
     chunk_size = problem.spec.sweep.chunk_size if chunk_size is None else chunk_size
     total = n_chunks(problem, chunk_size)
-    out_path = Path(out_path)
-    ledger_path = out_path.with_name(out_path.name + LEDGER_SUFFIX)
+    store = _store(out_path)
     stamp = fingerprint(problem, chunk_size, traditional)
-    done, length = _recover(out_path, ledger_path, stamp) if resume else (0, 0)
-    if done == 0:
-        length = 0
-    out_path.parent.mkdir(parents=True, exist_ok=True)
+    done = store.open(stamp, resume)
     bar = None
     if progress:
         from tqdm import tqdm
 
         bar = tqdm(total=problem.n_designs, unit="design", desc=problem.name[:40],
                    initial=min(done * chunk_size, problem.n_designs), smoothing=0.1)
-    mode = "r+b" if out_path.exists() and length > 0 else "wb"
-    with open(out_path, mode) as fh:
-        fh.truncate(length)  # drop a chunk that was being written when the sweep stopped
-        fh.seek(length)
+    try:
         for k in range(done, total):
             frame = evaluate_chunk(problem, k, chunk_size, traditional)
-            fh.write(_csv_bytes(frame, header=(k == 0)))
-            fh.flush()
-            os.fsync(fh.fileno())
-            length = fh.tell()
-            _write_ledger(ledger_path, stamp, k + 1, length, total)
+            store.append(k, frame)
+            store.record(stamp, k + 1, total)
             if bar is not None:
                 bar.update(len(frame))
             if after_chunk is not None:
                 after_chunk(k)
-    if bar is not None:
-        bar.close()
-    return read_sweep(out_path)
+    finally:
+        store.close()
+        if bar is not None:
+            bar.close()
+    return store.read()
+
+
+def _store(out_path: str | Path):
+    path = Path(out_path)
+    if path.suffix.lower() == ".parquet":
+        return _ParquetStore(path)
+    if path.suffix.lower() == ".csv":
+        return _CsvStore(path)
+    raise UserError(f"sweep output {path}: use a .parquet (a directory of chunk files) or "
+                    ".csv name")
 
 
 def read_sweep(path: str | Path) -> pd.DataFrame:
-    """A sweep file as a DataFrame (exact floats; empty strings kept as strings)."""
+    """A sweep's output (a ``.parquet`` directory or a ``.csv`` file) as a DataFrame."""
     path = Path(path)
+    if path.is_dir() or path.suffix.lower() == ".parquet":
+        return _ParquetStore(path).read()
+    return _read_csv(path)
+
+
+class _ParquetStore:
+    """A directory of one Parquet file per chunk and its ledger (see module doc)."""
+
+    def __init__(self, path: Path):
+        self.path = path
+        self.ledger = path / "_ledger.json"  # "_": not a data file to pyarrow
+
+    def part(self, k: int) -> Path:
+        return self.path / f"part-{k:06d}.parquet"
+
+    def open(self, stamp: str, resume: bool) -> int:
+        if self.path.exists() and not self.path.is_dir():
+            raise UserError(f"{self.path} is a file: a Parquet sweep is a directory of chunk "
+                            "files; remove it or choose another --out")
+        done = _recover_ledger(self.ledger, self.path, stamp) if resume else 0
+        if done and not all(self.part(k).is_file() for k in range(done)):
+            done = 0  # chunks the ledger recorded were removed: start afresh
+        self.path.mkdir(parents=True, exist_ok=True)
+        # a chunk written but not yet recorded, or a run's leftovers: redone or dropped
+        for stale in self.path.glob("*part-*"):
+            index = stale.name.split("part-")[1].split(".")[0]
+            if stale.name.startswith(".") or not index.isdigit() or int(index) >= done:
+                stale.unlink()
+        return done
+
+    def append(self, k: int, frame: pd.DataFrame):
+        tmp = self.path / f".{self.part(k).name}.tmp"
+        frame.to_parquet(tmp, index=False, engine="pyarrow")
+        with open(tmp, "rb") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, self.part(k))
+        _fsync_directory(self.path)
+
+    def record(self, stamp: str, chunks_done: int, total: int):
+        _write_ledger(self.ledger, stamp, chunks_done, None, total)
+
+    def close(self):
+        pass
+
+    def read(self) -> pd.DataFrame:
+        done = json.loads(self.ledger.read_text())["chunks_done"] if self.ledger.is_file() \
+            else 0
+        parts = [pd.read_parquet(self.part(k), engine="pyarrow") for k in range(done)]
+        if not parts:
+            raise UserError(f"{self.path} holds no finished chunk of a sweep")
+        return pd.concat(parts, ignore_index=True)
+
+
+class _CsvStore:
+    """One CSV file, chunks appended, and its ledger beside it (see module doc)."""
+
+    def __init__(self, path: Path):
+        self.path = path
+        self.ledger = path.with_name(path.name + LEDGER_SUFFIX)
+        self.fh = None
+
+    def open(self, stamp: str, resume: bool) -> int:
+        done, length = _recover(self.path, self.ledger, stamp) if resume else (0, 0)
+        if done == 0:
+            length = 0
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        mode = "r+b" if self.path.exists() and length > 0 else "wb"
+        self.fh = open(self.path, mode)
+        self.fh.truncate(length)  # drop a chunk that was being written when the sweep stopped
+        self.fh.seek(length)
+        return done
+
+    def append(self, k: int, frame: pd.DataFrame):
+        self.fh.write(_csv_bytes(frame, header=(k == 0)))
+        self.fh.flush()
+        os.fsync(self.fh.fileno())
+
+    def record(self, stamp: str, chunks_done: int, total: int):
+        _write_ledger(self.ledger, stamp, chunks_done, self.fh.tell(), total)
+
+    def close(self):
+        if self.fh is not None:
+            self.fh.close()
+
+    def read(self) -> pd.DataFrame:
+        return _read_csv(self.path)
+
+
+def _fsync_directory(path: Path):
+    """Make a rename in ``path`` durable (POSIX; a no-op where directories cannot be opened)."""
+    try:
+        fd = os.open(path, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
+
+
+def _read_csv(path: Path) -> pd.DataFrame:
+    """A CSV sweep file as a DataFrame (exact floats; empty strings kept as strings)."""
     head = pd.read_csv(path, nrows=0).columns
     strings = {c: str for c in head if c.startswith(_STRING_COLUMNS_PREFIX)}
     # exact floats: pandas' default parser round-trips since 3.0 (where the option is
@@ -166,29 +283,41 @@ def _csv_bytes(frame: pd.DataFrame, header: bool) -> bytes:
     return buffer.getvalue().encode()
 
 
-def _write_ledger(path: Path, stamp: str, chunks_done: int, length: int, total: int):
+def _write_ledger(path: Path, stamp: str, chunks_done: int, length: int | None, total: int):
     tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps({"version": LEDGER_VERSION, "fingerprint": stamp,
-                               "chunks_done": chunks_done, "chunks_total": total,
-                               "bytes": length}))
+    record = {"version": LEDGER_VERSION, "fingerprint": stamp, "chunks_done": chunks_done,
+              "chunks_total": total}
+    if length is not None:
+        record["bytes"] = length
+    tmp.write_text(json.dumps(record))
     os.replace(tmp, path)
+
+
+def _recover_ledger(ledger_path: Path, out_path: Path, stamp: str) -> int:
+    """Chunks on disk by the ledger (0 if none or unreadable); refuses another study's."""
+    if not ledger_path.is_file():
+        return 0
+    try:
+        ledger = json.loads(ledger_path.read_text())
+    except (OSError, json.JSONDecodeError):
+        return 0
+    if ledger.get("version") != LEDGER_VERSION or ledger.get("fingerprint") != stamp:
+        raise UserError(f"{out_path} holds a sweep of another study, chunk size or mode; "
+                        "remove it, choose another --out, or start afresh (no resume)")
+    return int(ledger["chunks_done"])
 
 
 def _recover(out_path: Path, ledger_path: Path, stamp: str) -> tuple[int, int]:
     """(chunks on disk, CSV length to keep) from the ledger; (0, 0) to start afresh."""
-    if not ledger_path.is_file() or not out_path.is_file():
+    if not out_path.is_file():
         return 0, 0
-    try:
-        ledger = json.loads(ledger_path.read_text())
-    except (OSError, json.JSONDecodeError):
+    done = _recover_ledger(ledger_path, out_path, stamp)
+    if done == 0:
         return 0, 0
-    if ledger.get("version") != LEDGER_VERSION or ledger.get("fingerprint") != stamp:
-        raise UserError(f"{out_path} holds a sweep of another study, chunk size or mode; "
-                        "remove it, choose another --out, or start afresh (no resume)")
-    length = int(ledger["bytes"])
+    length = int(json.loads(ledger_path.read_text())["bytes"])
     if out_path.stat().st_size < length:  # the file lost data the ledger recorded
         return 0, 0
-    return int(ledger["chunks_done"]), length
+    return done, length
 
 
 def _check_chunk_size(chunk_size):

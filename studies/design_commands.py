@@ -149,9 +149,11 @@ def _write_report(directory: Path | None, problem, payload: dict, **frames):
 # ------------------------------------------------------------------------ commands
 @click.command()
 @click.argument("study", type=click.Path(dir_okay=False, path_type=Path))
-@click.option("--out", "out_path", type=click.Path(dir_okay=False, path_type=Path),
-              help="CSV file of the sweep (default: <study>_sweep.csv here); the traditional "
-                   "sweep goes beside it (<out>_traditional.csv).")
+@click.option("--out", "out_path", type=click.Path(path_type=Path),
+              help="Where the sweep goes, by suffix: NAME.parquet (a directory of one Parquet "
+                   "file per chunk; the default, <study>_sweep.parquet here) or NAME.csv (one "
+                   "file, about ten times slower to write).  The traditional sweep goes "
+                   "beside it (NAME_traditional.parquet or .csv).")
 @click.option("--chunk-size", type=int, default=None,
               help="Designs per chunk (default: the study's [sweep] chunk_size).")
 @click.option("--json", "json_path", type=click.Path(dir_okay=False, path_type=Path),
@@ -169,8 +171,8 @@ def sweep(study: Path, out_path: Path | None, chunk_size: int | None, json_path:
     problem = load_problem(study)
     for note in problem.notes:
         click.echo(f"note: {note}")
-    out_path = out_path or Path(f"{study.stem}_sweep.csv")
-    trad_path = out_path.with_name(f"{out_path.stem}_traditional{out_path.suffix or '.csv'}")
+    out_path = out_path or Path(f"{study.stem}_sweep.parquet")
+    trad_path = out_path.with_name(f"{out_path.stem}_traditional{out_path.suffix}")
     blocks, frames = {}, {}
     for traditional, path in ((False, out_path), (True, trad_path)):
         start = time.perf_counter()

@@ -190,3 +190,38 @@ def test_interrupted_sweep_resumes_to_the_same_frame(tmp_path):
     assert resumed == [3, 4, 5, 6, 7]
     with pytest.raises(UserError, match="another study"):
         run_sweep(p, path, chunk_size=7, progress=False)
+
+
+def test_interrupted_parquet_sweep_resumes_to_the_same_frame(tmp_path):
+    p = problem_of(small(**{"design_space.bt": {"values": [2.9, 3.0, 3.1]}}))  # 36 designs
+    whole = run_sweep(p, tmp_path / "whole.parquet", chunk_size=5, progress=False)
+    assert len(whole) == 36 and list(whole["design_index"]) == list(range(36))
+    # the same figures as the CSV format, column by column and type by type
+    pd.testing.assert_frame_equal(whole, run_sweep(p, tmp_path / "whole.csv", chunk_size=5,
+                                                   progress=False))
+    path = tmp_path / "cut.parquet"
+
+    def stop_after_2(chunk):
+        if chunk == 2:
+            raise Interrupt
+
+    with pytest.raises(Interrupt):
+        run_sweep(p, path, chunk_size=5, progress=False, after_chunk=stop_after_2)
+    assert len(read_sweep(path)) == 15
+    # the process died while chunk 3 was being written, or after it was renamed into place
+    # but before the ledger recorded it
+    (path / ".part-000003.parquet.tmp").write_bytes(b"PAR1 torn")
+    (path / "part-000003.parquet").write_bytes(b"PAR1 torn")
+    resumed = []
+    again = run_sweep(p, path, chunk_size=5, progress=False,
+                      after_chunk=lambda k: resumed.append(k))
+    assert resumed == [3, 4, 5, 6, 7]
+    pd.testing.assert_frame_equal(again, whole)
+    assert sorted(f.name for f in path.iterdir()) == (
+        ["_ledger.json"] + [f"part-{k:06d}.parquet" for k in range(8)])
+    # pandas reads the directory as one dataset (the ledger is not a data file to pyarrow)
+    pd.testing.assert_frame_equal(pd.read_parquet(path), whole)
+    with pytest.raises(UserError, match="another study"):
+        run_sweep(p, path, chunk_size=7, progress=False)
+    with pytest.raises(UserError, match=r"\.parquet .* or \.csv"):
+        run_sweep(p, tmp_path / "sweep.txt", chunk_size=5, progress=False)
