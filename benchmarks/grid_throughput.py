@@ -9,9 +9,11 @@ fuel -- and the economics, criterion and feasibility margins of every design
 Prints JSON {"designs_per_second": ..., "n_designs": ...}.
 
     python benchmarks/grid_throughput.py [--n 40000] [--chunk-size 8000] [--reference]
+                                         [--written]
 
 BLAS/OpenMP threads are pinned to one before numpy loads (one core).  ``--reference`` also
-times design.performance.SeawayModel on one chunk for comparison.
+times design.performance.SeawayModel on one chunk for comparison; ``--written`` also times
+the same chunks streamed to disk as ``seadesign sweep`` streams them (Parquet, then CSV).
 """
 
 from __future__ import annotations
@@ -29,6 +31,25 @@ from pathlib import Path  # noqa: E402
 STUDY = Path(__file__).resolve().parents[1] / "studies" / "ny_rotterdam_liner.toml"
 
 
+def _written(problem, chunks, chunk_size, path):
+    """Designs per second of run_sweep's loop over the first ``chunks`` chunks: evaluate,
+    put on disk (optimisers.grid's store for the path's format), record in the ledger."""
+    from optimisers.grid import _store, evaluate_chunk, fingerprint, n_chunks
+
+    store, stamp = _store(path), fingerprint(problem, chunk_size, False)
+    store.open(stamp, resume=False)
+    start, n = time.perf_counter(), 0
+    try:
+        for k in range(chunks):
+            frame = evaluate_chunk(problem, k, chunk_size)
+            store.append(k, frame)
+            store.record(stamp, k + 1, n_chunks(problem, chunk_size))
+            n += len(frame)
+    finally:
+        store.close()
+    return n / (time.perf_counter() - start)
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--n", type=int, default=40000, help="designs to evaluate")
@@ -36,6 +57,8 @@ def main():
     parser.add_argument("--study", type=Path, default=STUDY)
     parser.add_argument("--reference", action="store_true",
                         help="also time the reference SeawayModel on one chunk")
+    parser.add_argument("--written", action="store_true",
+                        help="also time the chunks evaluated and written (Parquet, CSV)")
     args = parser.parse_args()
 
     from optimisers.evaluate_batch import evaluate_batch
@@ -57,6 +80,13 @@ def main():
     out = {"designs_per_second": n / elapsed, "n_designs": n, "wall_time_s": elapsed,
            "chunk_size": args.chunk_size, "sea_states": int(problem.route.h13_m.size),
            "feasible": feasible, "study": str(args.study.name)}
+    if args.written:
+        import tempfile
+
+        for suffix in ("parquet", "csv"):
+            with tempfile.TemporaryDirectory() as tmp:
+                out[f"written_{suffix}_designs_per_second"] = _written(
+                    problem, chunks, args.chunk_size, Path(tmp) / f"sweep.{suffix}")
     if args.reference:
         designs = problem.designs(0, args.chunk_size)
         t0 = time.perf_counter()
