@@ -236,8 +236,13 @@ FLEET_RELAXED_BOUNDS = (0.5, 1000.0)
 N_STARTS = 2
 # Limited-memory (BFGS) Hessians: the exact Hessian of the B-spline tables costs seconds to
 # set up on the first solve, more than IPOPT's extra iterations (same optimum, measured).
+# expect_infeasible_problem: a fleet pinned at the integer below the relaxed optimum is
+# often infeasible (it cannot carry the yearly cargo); IPOPT's infeasibility heuristics
+# prove it in about 40 iterations instead of 170, and leave the feasible solves' iterations
+# unchanged (liner study: 29, 20, 21 and 10 either way, the same optimum).
 IPOPT_OPTIONS = {"print_level": 0, "sb": "yes", "max_iter": 500, "tol": 1e-8,
-                 "acceptable_tol": 1e-6, "hessian_approximation": "limited-memory"}
+                 "acceptable_tol": 1e-6, "hessian_approximation": "limited-memory",
+                 "expect_infeasible_problem": "yes"}
 
 
 @dataclass

@@ -40,12 +40,14 @@ def _bspline(name: str, grids: list[np.ndarray], values: np.ndarray) -> ca.Funct
     coefficients = np.asarray(values, float)
     knots = []
     for axis, g in enumerate(grids):
-        front = np.moveaxis(coefficients, axis, 0)
-        # fitted as one 2-D right-hand side: ten times faster than scipy's N-D path
-        spline = make_interp_spline(np.asarray(g, float), front.reshape(front.shape[0], -1),
-                                    k=3, axis=0, check_finite=False)
-        coefficients = np.moveaxis(spline.c.reshape(front.shape), 0, axis)
-        knots.append(list(spline.t))
+        # The coefficients are linear in the values: the spline of the identity gives the
+        # axis' inverse collocation matrix, applied to all the table's lines at once (a
+        # small product; fitting the lines as right-hand sides took up to 0.15 s an axis)
+        basis = make_interp_spline(np.asarray(g, float), np.eye(g.size), k=3, axis=0,
+                                   check_finite=False)
+        coefficients = np.moveaxis(np.tensordot(basis.c, np.moveaxis(coefficients, axis, 0),
+                                                axes=(1, 0)), 0, axis)
+        knots.append(list(basis.t))
     return ca.Function.bspline(name, knots, coefficients.ravel(order="F").tolist(),
                                [3] * len(grids), 1, {})
 
