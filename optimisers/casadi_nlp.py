@@ -360,11 +360,12 @@ def _seeds(problem, traditional: bool, n_starts: int):
     return ok.iloc[order[:n_starts]], best(frame, problem)
 
 
-def _warm_start(nlp: _Nlp, problem, row, traditional: bool):
-    """Initial values from the reference ship model at a seed design."""
+def _seed_states(problem, seeds: pd.DataFrame, traditional: bool) -> list[dict]:
+    """The reference ship model's state at each seed design (design point, speeds, J), for
+    warm starts: one batch for all the seeds."""
     from optimisers.evaluate_batch import design_arrays
 
-    frame = pd.DataFrame({v: [float(row[v])] for v in problem.variable_names})
+    frame = pd.DataFrame({v: seeds[v].to_numpy(dtype=float) for v in problem.variable_names})
     x = design_arrays(problem, frame)
     hull = problem.hull(x["lbp_m"], x["lb"], x["bt"], x["cb"])
     power_w = x["installed_power_kw"] * 1e3
@@ -374,16 +375,23 @@ def _warm_start(nlp: _Nlp, problem, row, traditional: bool):
     design = model.design_point()
     v_power = model.attainable_speed(design)
     v_motion = model.speed_with_motion_limits(v_power)[0]
-    state = model.operating_point(v_motion, design)
+    j = model.operating_point(v_motion, design)["advance_ratio"]
+    return [{"lbp_m": float(x["lbp_m"][i]), "v_motion": v_motion[i], "sea_advance_ratio": j[i],
+             **{k: float(design[k][i]) for k in ("speed", "advance_ratio", "pitch_ratio")}}
+            for i in range(len(frame))]
+
+
+def _warm_start(nlp: _Nlp, problem, row, seed: dict, traditional: bool):
+    """Initial values from the reference ship model at a seed design (_seed_states)."""
     opti, block = nlp.opti, nlp.block
     for name, (var, scale) in nlp.raw.items():
         opti.set_initial(var, float(row[name]) / scale)
     if "_lbp" in nlp.variables:
-        opti.set_initial(nlp.variables["_lbp"], float(x["lbp_m"][0]))
+        opti.set_initial(nlp.variables["_lbp"], seed["lbp_m"])
     for var, key in zip(block.design_variables, ("speed", "advance_ratio", "pitch_ratio")):
-        opti.set_initial(var, float(design[key][0]))
-    speeds = v_motion[0] if not traditional else v_motion[0][:1]
-    js = state["advance_ratio"][0] if not traditional else state["advance_ratio"][0][:1]
+        opti.set_initial(var, seed[key])
+    speeds = seed["v_motion"] if not traditional else seed["v_motion"][:1]
+    js = seed["sea_advance_ratio"] if not traditional else seed["sea_advance_ratio"][:1]
     for var, v in zip(block.speeds, speeds):
         opti.set_initial(var, float(v))
     for var, j in zip(block.advance_ratios, js):
@@ -408,8 +416,9 @@ def optimise(problem, traditional: bool = False, n_starts: int = N_STARTS) -> di
     seeds, seed_best = _seeds(problem, traditional, n_starts)
     nlp = _build(problem, traditional)
     outcomes, best_solution = [], None
-    for _, row in seeds.iterrows():
-        _warm_start(nlp, problem, row, traditional)
+    states = _seed_states(problem, seeds, traditional)
+    for (_, row), state in zip(seeds.iterrows(), states):
+        _warm_start(nlp, problem, row, state, traditional)
         try:
             sol = nlp.opti.solve()
         except RuntimeError as err:
