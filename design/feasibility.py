@@ -25,7 +25,7 @@ __all__ = [
     "metacentric_height_m", "stability_margin_m", "deadweight_margin_t", "cargo_margin_t",
     "upper_limit_margin", "lower_limit_margin", "draft_margin_m", "beam_margin_m",
     "min_speed_margin_kn", "fleet_capacity_margin_t_per_year", "feasibility_margins",
-    "violations", "margins_frame",
+    "violations", "violation_texts", "margins_frame",
 ]
 
 # Unit of each standard margin, for the report.  Other modules add their own margins (table
@@ -146,10 +146,104 @@ def feasibility_margins(*, beam_m, draft_m, depth_m, block_coefficient, deadweig
 # ---------------------------------------------------------------------------------- report
 
 
+# Report format of a margin: whole units from 1000 up, else this many significant digits.
+_WHOLE_FROM = 1000.0
+_DIGITS = 3
+
+
 def _format_margin(value: float) -> str:
     if not math.isfinite(value):
         return str(value)
-    return f"{value:.0f}" if abs(value) >= 1000 else f"{value:.3g}"
+    return f"{value:.0f}" if abs(value) >= _WHOLE_FROM else f"{value:.{_DIGITS}g}"
+
+
+# The texts of a batch in bulk.  Margins that print alike share a code (or a key), so a
+# batch formats each distinct text once rather than each distinct margin: a sweep's speed
+# margins are nearly all distinct, but fall on few texts of _DIGITS digits.  A code numbers
+# the text of _DIGITS significant digits in fixed notation -- where '.g' prints one: from
+# 1e-4 up to the digits' own decade -- by sign, decade and digits; the texts of codes are
+# kept for the next batch.  These follow the format of _format_margin.
+_LOWEST_DECADE = -4
+_LOW = 10 ** (_DIGITS - 1)  # the smallest number of _DIGITS digits
+_CODES = 2 * (_DIGITS - _LOWEST_DECADE) * 9 * _LOW
+# each decade's scale to _DIGITS digits, exact powers of ten (1e6 ... 1)
+_SCALES = np.array([10.0 ** (_DIGITS - 1 - e) for e in range(_LOWEST_DECADE, _DIGITS)])
+
+
+def _format_codes(values: np.ndarray) -> np.ndarray:
+    """For each value, the code (0 ... _CODES - 1) of the text :func:`_format_margin`
+    prints, where its rounding to _DIGITS digits is certain in floating point: not within
+    1e-6 of a tie (the scaling is exact up to ~1e-13) and no carry into the next decade;
+    else -1 (numpy only)."""
+    mag = np.abs(values)
+    with np.errstate(all="ignore"):  # 0, NaN, inf and whole numbers come out as -1
+        exponent = np.floor(np.log10(mag))
+        decade = np.fmin(np.fmax(exponent, _LOWEST_DECADE), _DIGITS - 1)  # fmax: NaN too
+        decade = decade.astype(np.intp) - _LOWEST_DECADE
+        scaled = mag * _SCALES[decade]
+        digits = np.rint(scaled)
+        certain = ((exponent == decade + _LOWEST_DECADE) & (mag < _WHOLE_FROM)
+                   & (digits >= _LOW) & (digits < 10 * _LOW)  # no carry into the next decade
+                   & (np.abs(scaled - np.floor(scaled) - 0.5) > 1e-6))  # not near a tie
+        codes = (decade * 9 * _LOW + digits.astype(np.int64) - _LOW) * 2 + (values < 0)
+    codes[~certain] = -1
+    return codes
+
+
+def _code_values(codes: np.ndarray) -> np.ndarray:
+    """A value that prints as each code's text: the float nearest that text."""
+    rest, negative = np.divmod(codes, 2)
+    decade, digits = np.divmod(rest, 9 * _LOW)
+    value = (digits + _LOW) / _SCALES[decade]
+    return np.where(negative == 1, -value, value)
+
+
+def _format_keys(values: np.ndarray) -> np.ndarray:
+    """For values without a code, one that prints the same: whole numbers from 1000 up
+    (``np.rint`` rounds half to even exactly, as Python's ``.0f``), else the value."""
+    return np.where(np.abs(values) >= _WHOLE_FROM, np.rint(values), values)
+
+
+# The texts of every code met so far, per (text before, constraint, suffix): a sweep's
+# chunks repeat most of them, so each is formatted about once per sweep.  (texts, known).
+_CODED_TEXTS: dict = {}
+
+
+def _reason_texts(name: str, unit: str, values: np.ndarray, before: str = "") -> np.ndarray:
+    """``before + "name(value unit)"`` for each of ``values`` (object array), each distinct
+    text formatted once."""
+    suffix = f" {unit})" if unit else ")"
+
+    def text(v):
+        return f"{before}{name}({_format_margin(v)}{suffix}"
+
+    if values.size == 0:
+        return np.empty(0, dtype=object)
+    codes = _format_codes(values)
+    coded = codes >= 0
+    if coded.all():  # the usual case
+        return _coded_texts((before, name, suffix), text, codes)
+    out = np.empty(values.size, dtype=object)
+    out[coded] = _coded_texts((before, name, suffix), text, codes[coded])
+    # the others (whole numbers, NaN, ...): each distinct key once
+    distinct, inverse = np.unique(_format_keys(values[~coded]), return_inverse=True)
+    out[~coded] = np.array([text(v) for v in distinct.tolist()], dtype=object)[inverse]
+    return out
+
+
+def _coded_texts(table_key: tuple, text, codes: np.ndarray) -> np.ndarray:
+    """The texts of codes from the table of ``table_key``; the codes met for the first
+    time get ``text(value of the code)``."""
+    tables = _CODED_TEXTS.get(table_key)
+    if tables is None:
+        tables = _CODED_TEXTS[table_key] = (np.empty(_CODES, dtype=object),
+                                            np.zeros(_CODES, dtype=bool))
+    table, known = tables
+    fresh = np.unique(codes[~known[codes]])
+    if fresh.size:
+        table[fresh] = [text(v) for v in _code_values(fresh).tolist()]
+        known[fresh] = True
+    return table[codes]
 
 
 # Margins are in their constraint's units (m, t, kn, ...); 1e-6 of any of them is round-off.
@@ -166,27 +260,32 @@ def violations(margins: dict, units: dict | None = None):
     (empty string if feasible) -- ready for a pandas string column.  ``units`` adds to or
     overrides :data:`MARGIN_UNITS`.
     """
+    mask, reasons = violation_texts(margins, units)
+    return mask, reasons.tolist()
+
+
+def violation_texts(margins: dict, units: dict | None = None):
+    """:func:`violations` with the reasons as a flat object array (no list to convert
+    again for a DataFrame column)."""
     unit_of = {**MARGIN_UNITS, **(units or {})}
     names = list(margins)
     arrays = np.broadcast_arrays(*(np.asarray(margins[n], dtype=float) for n in names))
     shape = arrays[0].shape if arrays else ()
     ok = [a >= -MARGIN_TOLERANCE for a in arrays]  # NaN compares False: violated
     mask = np.logical_and.reduce(ok) if ok else np.ones(shape, dtype=bool)
-    reasons = np.full(int(np.prod(shape, dtype=int)), "", dtype=object)
+    reasons = np.empty(int(np.prod(shape, dtype=int)), dtype=object)
+    reasons.fill("")  # (np.full converts "" for every element: several times slower)
+    named = np.zeros(reasons.size, dtype=bool)  # designs whose reasons are not empty yet
     for name, a, o in zip(names, arrays, ok):  # Python work only for the violations
-        unit = unit_of.get(name, "")
-        suffix = f" {unit})" if unit else ")"
         bad = np.flatnonzero(~o)
         if bad.size == 0:
             continue
-        # each distinct margin formatted once (a sweep repeats hull-level margins)
-        distinct, inverse = np.unique(a.reshape(-1)[bad], return_inverse=True)
-        texts = np.array([f"{name}({_format_margin(v)}{suffix}" for v in distinct.tolist()],
-                         dtype=object)[inverse.reshape(-1)]
-        before = reasons[bad]
-        first = before == ""
-        reasons[bad] = np.where(first, texts, before + "; " + texts)
-    return np.asarray(mask, dtype=bool), reasons.tolist()
+        values, unit = a.reshape(-1)[bad], unit_of.get(name, "")
+        later = named[bad]  # "; " only after an earlier constraint's text
+        reasons[bad[~later]] = _reason_texts(name, unit, values[~later])
+        reasons[bad[later]] += _reason_texts(name, unit, values[later], "; ")
+        named[bad] = True
+    return np.asarray(mask, dtype=bool), reasons
 
 
 def margins_frame(margins: dict, units: dict | None = None):

@@ -28,13 +28,14 @@ Column names: sea-state columns end in ``_s<j>`` (j indexes ``problem.route.h13_
 from __future__ import annotations
 
 import dataclasses
+import functools
 import warnings
 
 import numpy as np
 import pandas as pd
 
 from design.errors import UserError
-from design.feasibility import violations
+from design.feasibility import violation_texts
 from design.motion_limits import CRITERIA
 from design.performance import Alternatives, SeawayModel
 from design.units import KN
@@ -152,12 +153,22 @@ def table_range_margin(problem: DesignProblem, x: dict, speeds_kn: list) -> np.n
         return np.minimum(q - lo, hi - q) / span
 
     parts = [inside(a, x[a]) for a in TABLE_AXES]
-    h = problem.route.h13_m[None, :] / x["lbp_m"][:, None]
-    parts.append(inside("h13_over_lbp", h).min(axis=1))
+    # sea states along the first axis, designs along the second: numpy's inner loops then
+    # run along the designs (along the few sea states they are several times slower)
+    lbp = x["lbp_m"]
+    h = problem.route.h13_m[:, None] / lbp
+    parts.append(np.minimum.reduce(inside("h13_over_lbp", h), axis=0))
     for v in speeds_kn:
-        fn = table_froude_number(v * KN, x["lbp_m"][:, None])
-        parts.append(np.nanmin(inside("froude", fn), axis=1))
-    return np.min(np.stack(parts), axis=0)
+        fn = table_froude_number(np.ascontiguousarray(v.T) * KN, lbp)
+        parts.append(np.fmin.reduce(inside("froude", fn), axis=0))  # np.nanmin's reduction
+    return functools.reduce(np.minimum, parts)
+
+
+def _row_count(flags: np.ndarray) -> np.ndarray:
+    """``flags.sum(axis=1)`` (int64) of an (n, m) bool array with a few sea-state columns,
+    column by column: numpy reduces a short contiguous axis an element at a time, several
+    times slower than m whole-column operations."""
+    return functools.reduce(np.add, flags.T, np.zeros(flags.shape[0], dtype=np.int64))
 
 
 _RANGES: dict = {}
@@ -217,8 +228,9 @@ def assemble(problem: DesignProblem, designs: pd.DataFrame, x: dict, ship: dict,
     margins["ship_model"] = np.where(failed, -1.0, 0.0)
     # a design the model could not evaluate has NaN speed-dependent margins: its report
     # names the ship model, not each NaN
-    feasible, reasons = violations(
-        {k: np.where(failed & np.isnan(v), 0.0, v) for k, v in margins.items()}, EXTRA_UNITS)
+    reported = margins if not failed.any() else {
+        k: np.where(failed & np.isnan(v), 0.0, v) for k, v in margins.items()}
+    feasible, reasons = violation_texts(reported, EXTRA_UNITS)
 
     cols: dict = {}
     cols["design_index"] = (designs["design_index"].to_numpy() if "design_index" in designs
@@ -233,8 +245,8 @@ def assemble(problem: DesignProblem, designs: pd.DataFrame, x: dict, ship: dict,
         cols[f"speed_with_motions_kn_s{j}"] = ship["speed_with_motions_kn"][:, j]
     for j in range(m):
         cols[f"binding_limit_s{j}"] = BINDING_NAMES[ship["binding"][:, j] + 1]
-    cols["sea_states_at_floor"] = ship["violated_at_floor"].sum(axis=1)
-    cols["sea_states_extrapolated"] = ship["extrapolated"].sum(axis=1)
+    cols["sea_states_at_floor"] = _row_count(ship["violated_at_floor"])
+    cols["sea_states_extrapolated"] = _row_count(ship["extrapolated"])
     for k in ("average_speed_resistance_only_kn", "average_speed_with_motions_kn",
               "design_speed_kn", "design_pitch_ratio", "design_rpm",
               "design_propulsive_efficiency", "fuel_t_per_nm"):
@@ -249,9 +261,31 @@ def assemble(problem: DesignProblem, designs: pd.DataFrame, x: dict, ship: dict,
     cols["feasible"] = feasible
     cols["violations"] = reasons
     cols["ship_model_failure"] = ship["failure"]
-    frame = pd.DataFrame({k: np.asarray(v) if not isinstance(v, list) else v
-                          for k, v in cols.items()})
-    frame["traditional"] = traditional
+    cols["traditional"] = np.full(len(designs), traditional)
+    return _frame(cols, len(designs))
+
+
+def _frame(cols: dict, n: int) -> pd.DataFrame:
+    """A DataFrame of the length-n columns ``cols`` (arrays), in their order.
+
+    ``pd.DataFrame(dict)`` stacks each run of columns of one dtype and then merges the runs
+    (two more copies of every float, the bulk of the frame).  Here the float64 columns are
+    written once into one 2-D array that becomes the frame's float block as it is; each
+    other column (integers, bools, strings) then replaces its placeholder, as a block of
+    its own (a dozen blocks; the float block is split into views, not copied).
+    """
+    names = list(cols)
+    values = [np.asarray(v) for v in cols.values()]
+    floats = np.empty((len(names), n))  # the others' rows are never shown
+    others = []
+    for i, v in enumerate(values):
+        if v.dtype == np.float64:
+            floats[i] = v
+        else:
+            others.append(i)
+    frame = pd.DataFrame(floats.T, columns=names, copy=False)
+    for i in others:
+        frame.isetitem(i, values[i])
     return frame
 
 

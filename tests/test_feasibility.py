@@ -8,6 +8,8 @@ KG = 1 + 0.52 * 18 = 10.36 m; GM = 3.04 m; required 0.07 * 32 = 2.24 m; margin 0
 import numpy as np
 import pandas as pd
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from design import feasibility as fz
 from design.economics import EconomicCoefficients
@@ -96,3 +98,79 @@ def test_casadi_sx_equals_numpy():
                                  max_draft_m=11.5, max_beam_m=40.0)
     for k, g in zip(keys, f(B, T, D, CB)):
         assert float(g) == pytest.approx(float(ref[k]), rel=1e-12), k
+
+
+# ------------------------------------------------------------- the report's texts in bulk
+# Values where a 3-significant-digit text is decided by round-off: decimal ties, powers of
+# ten and their neighbours, the 1e-4 and 1000 switches of the format, whole-number ties.
+_EDGES = [0.0, -0.0, np.nan, np.inf, -np.inf, -1e-4, -9.9995e-5, -9.99949e-5, -999.5,
+          -999.4999, -999.50001, -1000.0, -999.9999999, -0.1, -0.09999999999999999,
+          -0.0125, -1.125, -2.675, -12345.5, -12346.5, -1e300, -5e-324, 2.0**53]
+_EDGES += [s * np.nextafter(10.0**p * f, t) for p in range(-7, 7) for f in (1.0, 0.9995)
+           for t in (0.0, np.inf) for s in (1.0, -1.0)]
+
+
+def _assert_texts_are_certain(values):
+    """Values of one code print as that code's value; the others print as their keys."""
+    values = np.asarray(values, dtype=float)
+    codes = fz._format_codes(values)
+    assert codes.min() >= -1 and codes.max() < fz._CODES
+    coded = codes >= 0
+    stand_ins = np.empty_like(values)
+    stand_ins[coded] = fz._code_values(codes[coded])
+    stand_ins[~coded] = fz._format_keys(values[~coded])
+    for v, w in zip(values.tolist(), stand_ins.tolist()):
+        assert fz._format_margin(w) == fz._format_margin(v), v
+
+
+def test_format_codes_print_as_their_values():
+    rng = np.random.default_rng(0)
+    ties = np.round(rng.uniform(-1000, 0, 2000), 3) - 0.0005  # halfway at the 3rd digit
+    _assert_texts_are_certain(np.concatenate([_EDGES, ties, -(10 ** rng.uniform(-7, 7, 5000)),
+                                              rng.normal(0, 3e4, 1000)]))
+    codes = fz._format_codes(np.array([-2.4612, -2.4649, -2.4651, 2.4612]))
+    assert codes[0] == codes[1] and len(set(codes[1:])) == 3 and codes.min() >= 0
+    assert fz._code_values(codes).tolist() == [-2.46, -2.46, -2.47, 2.46]
+    uncertain = np.array([np.nan, np.inf, 0.0, -1234.0, -0.1235, -1.125])  # ties: .1235, 1.125
+    assert (fz._format_codes(uncertain) == -1).all()
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.floats(allow_nan=True, allow_infinity=True))
+def test_format_codes_print_as_their_values_anywhere(value):
+    _assert_texts_are_certain([value])
+
+
+def _one_by_one(margins, units):
+    """The reasons as the report defines them, design by design (the reference)."""
+    unit_of = {**fz.MARGIN_UNITS, **units}
+    arrays = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in margins.values()))
+    out = []
+    for i in range(arrays[0].size):
+        texts = []
+        for name, a in zip(margins, arrays):
+            v = float(a.reshape(-1)[i])
+            if not v >= -fz.MARGIN_TOLERANCE:
+                unit = unit_of.get(name, "")
+                texts.append(f"{name}({fz._format_margin(v)}{' ' + unit if unit else ''})")
+        out.append("; ".join(texts))
+    return out
+
+
+def test_violation_texts_match_the_design_by_design_report():
+    rng = np.random.default_rng(1)
+    n = 3000
+    margins = {
+        "stability": rng.choice(np.round(rng.normal(0, 1, 40), 3), n),  # few distinct
+        "cargo": rng.normal(0, 3e4, n),                                   # whole numbers
+        "min_speed": rng.normal(0.5, 2.0, n),                              # all distinct
+        "motion_floor": np.where(rng.random(n) < 0.05, np.nan, rng.normal(1, 1, n)),
+        "draft": 0.5,                                                      # broadcast
+    }
+    margins["min_speed"][:len(_EDGES)] = _EDGES
+    expected = _one_by_one(margins, {"motion_floor": ""})
+    for _ in range(2):  # the second time from the texts kept for the sweep's next chunk
+        mask, reasons = fz.violation_texts(margins, {"motion_floor": ""})
+        assert reasons.dtype == object and reasons.tolist() == expected
+        assert mask.tolist() == [r == "" for r in expected]
+    assert fz.violations(margins, {"motion_floor": ""})[1] == expected
