@@ -312,6 +312,9 @@ def _require_numpy(*args):
 
 def _check_interval(name, values, lo, hi, detail=""):
     values = np.asarray(values, dtype=float)
+    if values.size and np.ndim(lo) == 0 and np.ndim(hi) == 0 \
+            and values.min() >= lo and values.max() <= hi:  # NaN fails both: checked below
+        return  # the usual case, by two reductions (sweeps check at every solve)
     lo, hi = np.broadcast_arrays(np.asarray(lo, float), np.asarray(hi, float))
     bad = ~((values >= lo) & (values <= hi))  # also catches NaN
     if not bad.any():
@@ -459,6 +462,8 @@ def advance_ratio_at_zero_thrust(pitch_ratio, area_ratio, blades, reynolds=None)
 
 def _check_loading(name, loading):
     loading = np.asarray(loading, dtype=float)
+    if loading.size and loading.min() >= 0:  # NaN propagates to the minimum: checked below
+        return loading
     if not (loading >= 0).all():  # also NaN
         bad = np.argwhere(np.atleast_1d(~(loading >= 0)))
         raise OutOfRangeError(f"{name} must be >= 0 (propeller producing thrust); "

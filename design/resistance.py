@@ -89,6 +89,8 @@ def _check(name, value, low=0.0, *, inclusive=False, high=None, high_open=False)
     if value is None or bk.is_casadi(value):
         return
     arr = np.asarray(value, dtype=float)
+    if arr.size and _within(arr.min(), arr.max(), low, inclusive, high, high_open):
+        return  # the usual case, by two reductions (the model calls this in its solves)
     ok = (arr >= low) if inclusive else (arr > low)
     if high is not None:
         ok = ok & ((arr < high) if high_open else (arr <= high))
@@ -98,6 +100,15 @@ def _check(name, value, low=0.0, *, inclusive=False, high=None, high_open=False)
         if high is not None:
             rng += f" and {'<' if high_open else '<='} {high}"
         raise OutOfRangeError(f"{name} must be {rng}, got {bad!r}")
+
+
+def _within(lowest, highest, low, inclusive, high, high_open) -> bool:
+    """The bounds of _check hold for an array's extremes (False on NaN, which min and max
+    propagate)."""
+    ok = lowest >= low if inclusive else lowest > low
+    if high is not None:
+        ok = ok and (highest < high if high_open else highest <= high)
+    return bool(ok)
 
 
 def _check_variant(variant):
