@@ -682,9 +682,16 @@ def _method_section(study) -> Section:
 
 
 # ====================================================================== sweep
+# Beyond this many alternatives the report's JSON leaves out the per-alternative columns: a
+# full-factorial sweep's output already holds them (the liner study's 160,000 would make
+# the JSON 32 MB).
+COLUMNS_LIMIT = 20_000
+
+
 def sweep_payload(frame, criterion=None, minimise=None, best=10,
-                  criterion_label: str | None = None) -> dict:
-    """Numbers of a sweep: counts, violations by constraint, best alternatives, all rows."""
+                  criterion_label: str | None = None, columns_limit: int = COLUMNS_LIMIT) -> dict:
+    """Numbers of a sweep: counts, violations by constraint, best alternatives, and every
+    alternative's variables, speeds, criterion and reasons (up to ``columns_limit``)."""
     missing = [c for c in SWEEP_REQUIRED if c not in frame.columns]
     if missing:
         raise ValueError(f"sweep frame lacks column(s) {missing}")
@@ -712,10 +719,17 @@ def sweep_payload(frame, criterion=None, minimise=None, best=10,
     shown = variables + [c for c in ("average_speed_resistance_only_kn",
                                      "average_speed_with_motions_kn") if c in frame.columns]
     shown += [criterion] if criterion not in shown else []
-    columns = {c: frame[c].tolist() for c in dict.fromkeys(
-        shown + [c for c in frame.columns if c in ("name", "design")])}
-    columns["feasible"] = feasible.tolist()
-    columns["violations"] = violations.tolist()  # missing text (pd.NA) as ""
+    if len(frame) <= columns_limit:
+        columns = {c: frame[c].tolist() for c in dict.fromkeys(
+            shown + [c for c in frame.columns if c in ("name", "design")])}
+        columns["feasible"] = feasible.tolist()
+        columns["violations"] = violations.tolist()  # missing text (pd.NA) as ""
+        listed = {"columns": columns}
+    else:
+        listed = {"columns_omitted": {
+            "alternatives": int(len(frame)), "limit": int(columns_limit),
+            "note": "more alternatives than the report lists; the sweep's output (Parquet "
+                    "or CSV, see the command's 'out') holds every one"}}
     return {
         "criterion": criterion,
         "criterion_label": _label(criterion, criterion_label or frame.attrs.get("criterion_label")),
@@ -725,7 +739,7 @@ def sweep_payload(frame, criterion=None, minimise=None, best=10,
         "best": [{"rank": r, "row": _index_value(idx),
                   **{c: _scalar(ranked.loc[idx, c]) for c in shown}}
                  for r, idx in enumerate(ranked.index, start=1)],
-        "columns": columns,
+        **listed,
     }
 
 

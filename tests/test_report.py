@@ -13,7 +13,7 @@ import pytest
 from click.testing import CliRunner
 
 from studies.cli import main
-from studies.report import chromium_command, find_chromium, write_report
+from studies.report import chromium_command, find_chromium, sweep_payload, write_report
 
 STUDY = Path(__file__).resolve().parents[1] / "studies" / "chryssostomidis_1972.toml"
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -240,6 +240,10 @@ def test_sweep_report(tmp_path):
     assert [b["row"] for b in best] == list(expected.index)
     assert all(frame.loc[b["row"], "feasible"] for b in best)
     assert data["columns"]["lb"] == frame["lb"].tolist()
+    # a big sweep's alternatives stay in the sweep's output, not in the report's JSON
+    big = sweep_payload(frame, best=5, columns_limit=len(frame) - 1)
+    assert "columns" not in big and big["columns_omitted"]["alternatives"] == len(frame)
+    assert big["best"] == data["best"] and big["feasible"] == data["feasible"]
     text = written["html"].read_text()
     assert len(re.findall(r'<img src="data:image/png;base64,', text)) == 2
     assert "required freight rate [USD/t]" in text and "L/B [-]" in text
