@@ -175,7 +175,8 @@ class _ParquetStore:
         if self.path.exists() and not self.path.is_dir():
             raise UserError(f"{self.path} is a file: a Parquet sweep is a directory of chunk "
                             "files; remove it or choose another --out")
-        done = _recover_ledger(self.ledger, self.path, stamp) if resume else 0
+        done = int(_recover_ledger(self.ledger, self.path, stamp).get("chunks_done", 0)) \
+            if resume else 0
         if done and not all(self.part(k).is_file() for k in range(done)):
             done = 0  # chunks the ledger recorded were removed: start afresh
         self.path.mkdir(parents=True, exist_ok=True)
@@ -293,29 +294,27 @@ def _write_ledger(path: Path, stamp: str, chunks_done: int, length: int | None, 
     os.replace(tmp, path)
 
 
-def _recover_ledger(ledger_path: Path, out_path: Path, stamp: str) -> int:
-    """Chunks on disk by the ledger (0 if none or unreadable); refuses another study's."""
+def _recover_ledger(ledger_path: Path, out_path: Path, stamp: str) -> dict:
+    """The ledger of a sweep on disk ({} if none or unreadable); refuses another study's."""
     if not ledger_path.is_file():
-        return 0
+        return {}
     try:
         ledger = json.loads(ledger_path.read_text())
     except (OSError, json.JSONDecodeError):
-        return 0
+        return {}
     if ledger.get("version") != LEDGER_VERSION or ledger.get("fingerprint") != stamp:
         raise UserError(f"{out_path} holds a sweep of another study, chunk size or mode; "
                         "remove it, choose another --out, or start afresh (no resume)")
-    return int(ledger["chunks_done"])
+    return ledger
 
 
 def _recover(out_path: Path, ledger_path: Path, stamp: str) -> tuple[int, int]:
     """(chunks on disk, CSV length to keep) from the ledger; (0, 0) to start afresh."""
     if not out_path.is_file():
         return 0, 0
-    done = _recover_ledger(ledger_path, out_path, stamp)
-    if done == 0:
-        return 0, 0
-    length = int(json.loads(ledger_path.read_text())["bytes"])
-    if out_path.stat().st_size < length:  # the file lost data the ledger recorded
+    ledger = _recover_ledger(ledger_path, out_path, stamp)
+    done, length = int(ledger.get("chunks_done", 0)), int(ledger.get("bytes", 0))
+    if done == 0 or out_path.stat().st_size < length:  # the file lost data it recorded
         return 0, 0
     return done, length
 
