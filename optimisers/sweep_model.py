@@ -91,14 +91,24 @@ class SpeedTable:
     def weights(self, hull_index, speed):
         """Flat gather indices (4, ...) and weights (4, ...) for speeds of designs whose hull
         rows are ``hull_index`` (broadcast against ``speed``)."""
-        base, s = self._cell(hull_index, speed)
+        return self._values_weights(*self._cell(hull_index, speed))
+
+    def slope_weights(self, hull_index, speed):
+        """As :meth:`weights`, for the derivative with respect to speed."""
+        return self._slope_weights(*self._cell(hull_index, speed))
+
+    def weights_and_slope(self, hull_index, speed):
+        """(:meth:`weights`, :meth:`slope_weights`), the cells found once."""
+        cell = self._cell(hull_index, speed)
+        return self._values_weights(*cell), self._slope_weights(*cell)
+
+    @staticmethod
+    def _values_weights(base, s):
         a, b, c = s - 1.0, s - 2.0, s - 3.0
         ab, sc = a * b, s * c
         return base, (ab * c * (-1.0 / 6.0), sc * b * 0.5, sc * a * -0.5, s * ab * (1.0 / 6.0))
 
-    def slope_weights(self, hull_index, speed):
-        """As :meth:`weights`, for the derivative with respect to speed."""
-        base, s = self._cell(hull_index, speed)
+    def _slope_weights(self, base, s):
         h = self.step
         w = (-(3.0 * s * s - 12.0 * s + 11.0) / (6.0 * h), (3.0 * s * s - 10.0 * s + 6.0) / (2.0 * h),
              -(3.0 * s * s - 8.0 * s + 3.0) / (2.0 * h), (3.0 * s * s - 6.0 * s + 2.0) / (6.0 * h))
@@ -234,9 +244,12 @@ class SharedSweepModel:
                                  for f in self.wave))
 
     def _rows(self, hull_rows):
-        """Hull quantities for ``hull_rows`` (None: the designs, gathered once)."""
+        """Hull quantities for ``hull_rows`` (None: the designs, gathered once; a dict: those
+        quantities already gathered, e.g. for the unconverged designs of a solve)."""
         if hull_rows is None:
             return self.per_design
+        if isinstance(hull_rows, dict):
+            return hull_rows
         hm = self.hm_hull
         return {"lbp": self.hull.lbp[hull_rows], "beam": self.hull.beam[hull_rows],
                 "wetted_surface": self.hull.wetted_surface[hull_rows],
@@ -266,24 +279,34 @@ class SharedSweepModel:
         added-resistance FroudeCurves for those points.  Traditional: calm water only.
         ``waves_slope`` appends d(waves)/dV (the table is piecewise linear in Fn).
         """
-        calm = (SpeedTable.gather(self.smooth, weights)
-                + self.appendage * self._wave_resistance(speed, hull_rows))
+        calm = self.calm_resistance(speed, weights, hull_rows)
         if self.traditional:
             return (calm,)
-        allow = self.method.allowances
+        return (calm, self.fouling_resistance(speed, hull_rows),
+                *self.sea_resistance(speed, hull_rows, curves, h13, waves_slope))
+
+    def calm_resistance(self, speed, weights, hull_rows):
+        """Calm-water resistance [N]: the hull table's smooth part plus the exact RW."""
+        return (SpeedTable.gather(self.smooth, weights)
+                + self.appendage * self._wave_resistance(speed, hull_rows))
+
+    def fouling_resistance(self, speed, hull_rows):
+        return fouling_resistance(speed, self._rows(hull_rows)["wetted_surface"],
+                                  dcf=self.method.allowances.fouling_dcf, rho=self.rho)
+
+    def sea_resistance(self, speed, hull_rows, curves, h13, waves_slope=False):
+        """(wind, waves[, d(waves)/dV]) [N]: the parts that depend on the sea state."""
         h = self._rows(hull_rows)
-        fouling = fouling_resistance(speed, h["wetted_surface"], dcf=allow.fouling_dcf,
-                                     rho=self.rho)
         wind = wind_resistance(speed, wind_speed_of_fully_developed_sea(h13), h["beam"],
-                               allow.wind_coefficient)
+                               self.method.allowances.wind_coefficient)
         lbp = h["lbp"]
         fn = table_froude_number(speed, lbp)
         value, slope = curves.at_with_slope(fn, slope=waves_slope)
         waves = added_resistance(value.values, lbp, self.rho)
         if not waves_slope:
-            return calm, fouling, wind, waves
+            return wind, waves
         # Fn is proportional to V: dFn/dV = Fn / V
-        return calm, fouling, wind, waves, added_resistance(slope, lbp, self.rho) * fn / speed
+        return wind, waves, added_resistance(slope, lbp, self.rho) * fn / speed
 
     # -------------------------------------------------------------- design point
     def design_point(self) -> dict:
@@ -349,8 +372,9 @@ class SharedSweepModel:
     def _invert(self, values, target, speed, grid, steps: int = 4):
         """Speeds where a hull table's cubic interpolant equals ``target`` (Newton)."""
         for _ in range(steps):
-            slope = SpeedTable.gather(values, grid.slope_weights(self.h_of, speed))
-            speed = speed - (self._interp(values, speed, grid) - target) / slope
+            weights, slope_weights = grid.weights_and_slope(self.h_of, speed)
+            speed = speed - ((SpeedTable.gather(values, weights) - target)
+                             / SpeedTable.gather(values, slope_weights))
         return np.clip(speed, SPEED_SEARCH_MS[0], SPEED_SEARCH_MS[1])
 
     def _design_state(self, speed, reynolds, curves, h13):
@@ -379,9 +403,12 @@ class SharedSweepModel:
         """Speed at the engine's limit in each sea state (n, m), solved in J; the brake
         power there; and a mask of designs whose solve did not converge.
 
-        Sea states are solved one after another, outward from the design sea state, each
-        started from its neighbour's advance ratio (the design point's J for the first),
-        by :meth:`_solve_sea_state`."""
+        Sea states are solved one after another, outward from the design sea state (the
+        design point's J starts the first), by :meth:`_solve_sea_state`.  Each later one
+        starts one Newton step from the neighbour's last iterate: at a given J the speed is
+        the engine's, whatever the sea, so the neighbour's calm-water and fouling parts hold
+        there and only the wind and added resistance are evaluated for the step (about a
+        quarter of a residual; it saves about one residual per sea state)."""
         pitch, rn = design["pitch_ratio"], design["reynolds"]
         a = prop._kt_coefficients(pitch, self.area_ratio, self.blades, rn)
         b = prop._kq_coefficients(pitch, self.area_ratio, self.blades, rn)
@@ -390,48 +417,53 @@ class SharedSweepModel:
         par = {"a": a, "b": b, "da": _derivative(a), "db": _derivative(b),
                "rated_p": self.service_power, "rated_n": design["n"],
                "d": self.hmodel.diameter[self.h_of], "hull": self.h_of,
+               "rows": self.per_design,
                **{k: design[k] for k in ("wake", "thrust_deduction", "eta_r")}}
         shape = (self.n, self.m)
         v_power, brake, converged = (np.full(shape, np.nan), np.full(shape, np.nan),
                                      np.zeros(shape, bool))
-        solved = {}
-        h13_all = self.problem.route.h13_m
-        for jj, start in _outward_order(h13_all, self.hmodel.design_h13):
+        last = {}  # per solved sea state: its last iterate and the calm parts there
+        for jj, start in _outward_order(self.problem.route.h13_m, self.hmodel.design_h13):
+            curves = self.hmodel.sea.added.take((self.h_of, np.full(self.n, jj)))
+            lo, hi = np.zeros(self.n), j0.copy()
             if start is None:
                 j = design["advance_ratio"]
-            else:  # from the neighbour, extrapolated linearly in H13 from the next one
-                j = solved[start][0]
-                before = solved[start][1]
-                if before is not None:
-                    slope = (solved[start][0] - solved[before][0]) / (h13_all[start]
-                                                                      - h13_all[before])
-                    j = j + slope * (h13_all[jj] - h13_all[start])
+            else:
+                x, calm_parts = last[start]
+                f, df, _ = self._residual(x, par, curves, jj, calm_parts)
+                lo, hi = np.where(f > 0, x, lo), np.where(f > 0, hi, x)
+                j = x - f / df
+                j = np.where((j > lo) & (j < hi), j, x)  # NaN too
             j = np.clip(j, 0.05 * j0, 0.99 * j0)
-            j, done = self._solve_sea_state(j, j0, par, jj)
+            j, done, last[jj] = self._solve_sea_state(j, lo, hi, par, curves, jj)
             kq = prop._horner(b, j)  # the operating point at the accepted J
             n = limit_revolutions(self.engine.kind, kq, par["rated_p"], par["rated_n"],
                                   par["d"], self.rho, par["eta_r"], self.eta_s)
             v = n * j * par["d"] / (1.0 - par["wake"])
             pd, _ = propeller_power(j, kq, v, par["wake"], par["d"], self.rho, par["eta_r"])
-            solved[jj] = (j, start)
             v_power[:, jj], brake[:, jj], converged[:, jj] = v, pd / self.eta_s, done
         inside = (v_power >= SPEED_SEARCH_MS[0]) & (v_power <= SPEED_SEARCH_MS[1])
         failed = ~(converged & inside).all(axis=1)
         return np.where(failed[:, None], np.nan, v_power), brake, failed
 
-    def _solve_sea_state(self, j, j0, par, jj):
-        """The advance ratio at the engine's limit in sea state ``jj``, from ``j``:
-        safeguarded Newton steps (bisection of the sign bracket where a step leaves it).
-        A design stops iterating once converged -- its result does not depend on the other
-        designs of the batch -- and the work is compacted to the unconverged designs."""
-        j = np.array(j, dtype=float)
-        lo, hi = np.zeros(self.n), j0.copy()
+    def _solve_sea_state(self, j, lo, hi, par, curves, jj):
+        """The advance ratio at the engine's limit in sea state ``jj``, from ``j`` within
+        the sign bracket (lo, hi): safeguarded Newton steps (bisection of the bracket where
+        a step leaves it).  A design stops iterating once converged -- its result does not
+        depend on the other designs of the batch -- and the work is compacted to the
+        unconverged designs.  Also returns each design's last evaluated J and the calm
+        parts there (see :meth:`_residual`)."""
+        j, lo, hi = np.array(j, dtype=float), lo.copy(), hi.copy()
         done = np.zeros(self.n, bool)
+        x_last, calm_last = j.copy(), [np.zeros(self.n) for _ in range(3)]
         act, p = np.arange(self.n), par  # a superset of the unconverged designs
-        curves = self.hmodel.sea.added.take((self.h_of, np.full(self.n, jj)))
         for _ in range(NEWTON_ITERATIONS):
             x = j[act]
-            f, df = self._residual(x, p, curves, jj)
+            f, df, calm_parts = self._residual(x, p, curves, jj)
+            going = ~done[act]  # converged designs keep their accepted J
+            x_last[act] = np.where(going, x, x_last[act])
+            for kept, new in zip(calm_last, calm_parts):
+                kept[act] = np.where(going, new, kept[act])
             lo_a = np.where(f > 0, x, lo[act])
             hi_a = np.where(f > 0, hi[act], x)
             new = x - f / df
@@ -442,7 +474,6 @@ class SharedSweepModel:
             # about e s + C s^2 of the root: a small step is taken without evaluating its
             # end (J_ACCEPT_NEWTON keeps that within J_TOLERANCE)
             ok = (step <= J_TOLERANCE) | (~bad & (step <= J_ACCEPT_NEWTON))
-            going = ~done[act]  # converged designs keep their accepted J
             j[act] = np.where(going, new, x)
             lo[act], hi[act] = np.where(going, lo_a, lo[act]), np.where(going, hi_a, hi[act])
             done[act] |= going & ok
@@ -450,26 +481,31 @@ class SharedSweepModel:
             if not still.any():
                 break
             if still.mean() < 0.5:
-                act, curves = act[still], curves.take(still)
-                p = {k: ([c[still] if np.ndim(c) else c for c in v] if isinstance(v, list)
-                         else v[still]) for k, v in p.items()}
-        return j, done
+                act, curves, p = act[still], curves.take(still), _compact(p, still)
+        return j, done, (x_last, calm_last)
 
-    def _residual(self, j, p, curves, jj):
+    def _residual(self, j, p, curves, jj, calm_parts=None):
         """f(J) = KT - J^2 times the hull's thrust loading at the engine limit's speed,
-        and df/dJ: exact but for the calm-water slope, which is the hull table's (its
-        interpolant's derivative, within about 1e-2 of the humps' slope).  ``p``: the
-        designs' parameters (see attainable_speed)."""
+        df/dJ, and (calm water, its slope, fouling) at that speed.  df/dJ is exact but for
+        the calm-water slope, which is the hull table's (its interpolant's derivative,
+        within about 1e-2 of the humps' slope).  ``p``: the designs' parameters (see
+        attainable_speed).  ``calm_parts``: those three at these J if known (they do not
+        depend on the sea state: the speed at a given J is the engine's)."""
         kt, kq = prop._horner(p["a"], j), prop._horner(p["b"], j)
         d, wake, t = p["d"], p["wake"], p["thrust_deduction"]
         n, elasticity = limit_revolutions(self.engine.kind, kq, p["rated_p"], p["rated_n"], d,
                                           self.rho, p["eta_r"], self.eta_s,
                                           with_elasticity=True)
         v = n * j * d / (1.0 - wake)
-        rows = None if j.size == self.n else p["hull"]  # None: every design (gathered once)
+        rows = p["rows"]  # the designs' hull quantities
+        if calm_parts is None:
+            weights, slope_weights = self.table.weights_and_slope(p["hull"], v)
+            calm_parts = (self.calm_resistance(v, weights, rows),
+                          SpeedTable.gather(self.calm, slope_weights),
+                          self.fouling_resistance(v, rows))
+        calm, calm_slope, fouling = calm_parts
         h13 = self.problem.route.h13_m[jj]
-        calm, fouling, wind, waves, waves_slope = self.resistance_parts(
-            v, self.table.weights(p["hull"], v), rows, curves, h13, waves_slope=True)
+        wind, waves, waves_slope = self.sea_resistance(v, rows, curves, h13, waves_slope=True)
         r = calm + fouling + wind + waves
         loading = thrust_loading(r, v, wake, t, d, self.rho)
         # KT(J) - J^2 c(V(J)): the propeller curve against the loading parabola, far less
@@ -477,12 +513,11 @@ class SharedSweepModel:
         f = kt - j * j * loading
         # fouling ~ V^2 and wind ~ (V + U)^2 exactly (design.resistance)
         u = wind_speed_of_fully_developed_sea(h13)
-        calm_slope = SpeedTable.gather(self.calm, self.table.slope_weights(p["hull"], v))
         r_slope = calm_slope + 2.0 * fouling / v + 2.0 * wind / (v + u) + waves_slope
         dv_dj = v * (1.0 / j + elasticity * prop._horner(p["db"], j) / kq)
         dc_dj = loading * (r_slope / r - 2.0 / v) * dv_dj
         df = prop._horner(p["da"], j) - 2.0 * j * loading - j * j * dc_dj
-        return f, df
+        return f, df, calm_parts
 
     def speed_with_motion_limits(self, v_power):
         """(speed, binding index or -1, violated at the floor, margin at the floor) per
@@ -490,11 +525,14 @@ class SharedSweepModel:
         hm = self.hmodel
         H, m, K = self.hull.lbp.size, self.m, MOTION_SCAN_POINTS
         floor_speed = self.method.limits.minimum_speed_ms
-        top = np.full((H, m), floor_speed)
+        # the fastest design of each hull in each sea state (designs sorted by hull, each
+        # hull's block reduced), not below the floor
         finite = np.isfinite(v_power)
-        np.maximum.at(top, (np.broadcast_to(self.h_of[:, None], v_power.shape)[finite],
-                            np.broadcast_to(np.arange(m), v_power.shape)[finite]),
-                      v_power[finite])
+        order = np.argsort(self.h_of, kind="stable")
+        hull_sorted = self.h_of[order]
+        starts = np.flatnonzero(np.r_[True, hull_sorted[1:] != hull_sorted[:-1]])
+        top = np.maximum(np.maximum.reduceat(np.where(finite, v_power, floor_speed)[order],
+                                             starts, axis=0), floor_speed)
         grid = floor_speed + (top - floor_speed)[..., None] * np.linspace(0.0, 1.0, K)
         stacked = _stack(hm.margins(grid))  # (H, m, K, 4)
         ok = np.all(stacked >= 0, axis=-1)
@@ -630,6 +668,18 @@ class SharedSweepModel:
                 tol = 1e-9 * (nodes[-1] - nodes[0])
                 flag = flag | (fn < nodes[0] - tol) | (fn > nodes[-1] + tol)
         return flag
+
+
+def _compact(value, keep):
+    """The designs ``keep`` (a mask) of per-design arrays, in nested lists, tuples and
+    dicts (scalars are shared)."""
+    if isinstance(value, dict):
+        return {k: _compact(v, keep) for k, v in value.items()}
+    if isinstance(value, tuple) and hasattr(value, "_fields"):  # a NamedTuple
+        return type(value)(*(_compact(v, keep) for v in value))
+    if isinstance(value, (list, tuple)):
+        return type(value)(_compact(v, keep) for v in value)
+    return value[keep] if np.ndim(value) else value
 
 
 def _unique_rows(keys):

@@ -16,6 +16,7 @@ the table passes unflagged.
 
 from __future__ import annotations
 
+import functools
 import json
 from dataclasses import dataclass, field
 from importlib import resources
@@ -285,6 +286,12 @@ class FroudeCurves:
     extrapolated: np.ndarray
     extrapolate: bool
 
+    @functools.cached_property
+    def _row_starts(self) -> np.ndarray:
+        """Flat row of each query point's first Froude node (see :meth:`weights`)."""
+        n = self.froude_nodes.size
+        return np.arange(0, self.extrapolated.size * n, n).reshape(self.extrapolated.shape)
+
     def take(self, mask) -> FroudeCurves:
         """The curves of the query points selected by a boolean mask (flattened)."""
         return FroudeCurves(self.quantity, self.table_name, self.froude_nodes,
@@ -303,7 +310,7 @@ class FroudeCurves:
             froude = froude.reshape(froude.shape + (1,) * -extra)
             extra = 0
         w = _axis_weights(nodes, froude, exact_nodes=False)
-        if w.beyond.any() and not self.extrapolate:
+        if not self.extrapolate and w.beyond.any():
             bad = froude[w.beyond]
             raise OutOfRangeError(
                 f"froude = {bad.min():.4g} ... {bad.max():.4g} lies outside the seakeeping "
@@ -312,13 +319,12 @@ class FroudeCurves:
         # Row of the lower node in the values viewed as (points * nF, stations...): the
         # two bracketing nodes are then gathered with one fancy index each.
         lead_shape = self.extrapolated.shape
-        rows = np.arange(0, int(np.prod(lead_shape, dtype=int)) * nodes.size, nodes.size)
-        index = rows.reshape(lead_shape + (1,) * extra) + w.index
+        index = self._row_starts.reshape(lead_shape + (1,) * extra) + w.index
         flag = self.extrapolated.reshape(lead_shape + (1,) * extra) | w.beyond
-        frac = np.broadcast_to(w.frac, index.shape)
-        widths = np.diff(nodes)
-        width = widths[0] if np.all(widths == widths[0]) \
-            else np.broadcast_to(widths[w.index], index.shape)  # uniform nodes: one width
+        frac = w.frac if w.frac.shape == index.shape else np.broadcast_to(w.frac, index.shape)
+        step = _uniform_step(nodes)  # uniform nodes: one cell width
+        width = step if step is not None \
+            else np.broadcast_to(np.diff(nodes)[w.index], index.shape)
         return FroudeWeights(nodes, lead_shape, index, frac, width, flag)
 
     def at(self, froude, weights: FroudeWeights | None = None) -> Interpolated:
@@ -411,8 +417,8 @@ def _axis_weights(grid: np.ndarray, q: np.ndarray, exact_nodes: bool = True) -> 
     lo, hi = grid[0], grid[-1]
     tol = 1e-9 * (hi - lo)
     beyond = (q < lo - tol) | (q > hi + tol)
-    step = (hi - lo) / (grid.size - 1)
-    if np.all(np.abs(np.diff(grid) - step) <= 1e-12 * step):
+    step = _uniform_step(grid)
+    if step is not None:
         # uniform nodes (the regenerated table's Froude and H13/LBP axes): the cell is
         # found by division, with no search (the ship model's speed loops do this often)
         u = (q - lo) * (1.0 / step)
@@ -426,6 +432,24 @@ def _axis_weights(grid: np.ndarray, q: np.ndarray, exact_nodes: bool = True) -> 
         index = np.clip(np.searchsorted(grid, q, side="right") - 1, 0, grid.size - 2)
     frac = (q - grid[index]) / (grid[index + 1] - grid[index])
     return _AxisWeights(index, frac, beyond, False)
+
+
+def _uniform_step(grid: np.ndarray) -> float | None:
+    """The node spacing of a uniform axis (to 1e-12 relative), else None; remembered per
+    axis array (the speed searches look the same few axes up many times)."""
+    key = (id(grid), grid.size)
+    hit = _UNIFORM_STEPS.get(key)
+    if hit is not None and hit[0] is grid:
+        return hit[1]
+    step = (grid[-1] - grid[0]) / (grid.size - 1)
+    step = float(step) if np.all(np.abs(np.diff(grid) - step) <= 1e-12 * step) else None
+    if len(_UNIFORM_STEPS) > 256:
+        _UNIFORM_STEPS.clear()
+    _UNIFORM_STEPS[key] = (grid, step)
+    return step
+
+
+_UNIFORM_STEPS: dict = {}
 
 
 def _multilinear(values: np.ndarray, weights: list[_AxisWeights]) -> np.ndarray:
@@ -454,9 +478,12 @@ def _multilinear(values: np.ndarray, weights: list[_AxisWeights]) -> np.ndarray:
             flat = np.ravel_multi_index(tuple(np.broadcast_to(i, shape) for i in index), lead)
             columns.append(flat.reshape(-1))
             entries.append(np.broadcast_to(weight, shape).reshape(-1))
-    n = int(np.prod(shape, dtype=int))
-    rows = np.tile(np.arange(n), len(columns))
-    matrix = sparse.csr_matrix((np.concatenate(entries), (rows, np.concatenate(columns))),
+    # the CSR arrays built directly (row r: its corners' columns side by side; a corner at
+    # frac 0 is a zero entry), without the sort of a COO conversion
+    n, corners = int(np.prod(shape, dtype=int)), len(columns)
+    matrix = sparse.csr_matrix((np.stack(entries, axis=1).reshape(-1),
+                                np.stack(columns, axis=1).reshape(-1),
+                                np.arange(0, n * corners + 1, corners)),
                                shape=(n, int(np.prod(lead, dtype=int))))
     table = values.reshape(matrix.shape[1], -1)
     return np.asarray(matrix @ table).reshape(shape + trailing)
