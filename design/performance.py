@@ -8,7 +8,7 @@ the fuel.  No per-design loops: every solve is vectorised over the whole batch.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field, fields, replace
 from typing import NamedTuple
 
 import numpy as np
@@ -82,7 +82,13 @@ class _SeaCurves:
     and relative velocity at station 2.
     """
 
-    def __init__(self, table: SeakeepingTable, hull: Hull, h13_m, motions: bool = True):
+    def __init__(self, added: FroudeCurves, motion: _MotionCurves | None):
+        self.added, self.motion = added, motion
+
+    @classmethod
+    def interpolated(cls, table: SeakeepingTable, hull: Hull, h13_m,
+                     motions: bool = True) -> _SeaCurves:
+        """The curves of every hull (axis 0) in every H13 of ``h13_m`` (axis 1)."""
         h = np.asarray(h13_m, dtype=float)
         args = dict(lb=hull.lb[:, None], bt=hull.bt[:, None], cb=hull.cb[:, None],
                     h13_over_lbp=h / hull.lbp[:, None], extrapolate=True)
@@ -92,8 +98,13 @@ class _SeaCurves:
                          ("relative_motion_rms_over_lbp", 1), ("relative_motion_rms_over_lbp", 2),
                          ("relative_velocity_rms_over_sqrt_g_lbp", 2)]
         curves = table.froude_curve_set(requests, **args)
-        self.added = curves[0]
-        self.motion = _MotionCurves(*curves[1:]) if motions else None
+        return cls(curves[0], _MotionCurves(*curves[1:]) if motions else None)
+
+    def added_in(self, j: int) -> _SeaCurves:
+        """The added resistance alone in sea state ``j`` (axis 1 kept, of length 1)."""
+        a = self.added
+        return _SeaCurves(replace(a, values=a.values[:, j:j + 1],
+                                  extrapolated=a.extrapolated[:, j:j + 1]), None)
 
     def all_curves(self):
         return (self.added,) + (tuple(self.motion) if self.motion is not None else ())
@@ -148,9 +159,13 @@ class SeawayModel:
                          else np.broadcast_to(alternatives.propeller_diameter, (self.n,)))
         self.design_h13 = (route.most_frequent_h13_m if method.design_h13_m is None
                            else method.design_h13_m)
-        self.sea = _SeaCurves(table, self.hull, route.h13_m[None, :])
-        self.design_sea = _SeaCurves(table, self.hull, np.array([[self.design_h13]]),
-                                     motions=False)
+        self.sea = _SeaCurves.interpolated(table, self.hull, route.h13_m[None, :])
+        # the design sea state is usually one of the route's (its most frequent): its curves
+        # are then those already interpolated
+        same = np.flatnonzero(route.h13_m == self.design_h13)
+        self.design_sea = (self.sea.added_in(int(same[0])) if same.size else
+                           _SeaCurves.interpolated(table, self.hull,
+                                                   np.array([[self.design_h13]]), motions=False))
         self._refuse_hull_extrapolation()
 
     # ------------------------------------------------------------------ checks
