@@ -19,7 +19,8 @@ that work done once per hull:
    each design's power; the second pass (at the first pass's blade Reynolds number) starts
    from the first pass's curve scaled by the Reynolds correction found at the first speed,
    then takes secant steps; each step is a full evaluation of the design's brake power with
-   the pitch-table propeller (``SeawayModel._best_propeller``).
+   the pitch-table propeller (``SeawayModel._best_propeller``), and the operating point at
+   the last step's end (about 1e-5 kn on) is carried along the secant.
 3. **Attainable speed in each sea state** (METHOD 1.5): solved in the advance ratio J of
    the design's propeller rather than in speed: at a given J the engine's limit fixes the
    revolutions (:func:`limit_revolutions`, the inverse of
@@ -356,14 +357,15 @@ class SharedSweepModel:
         factor = np.log(state["brake_power"]) - self._interp(log_brake1, speed, coarse)
         v1 = self._invert(log_brake1, np.log(p) - factor, speed, coarse)
         for _ in range(DESIGN_SECANT_STEPS):
-            state = self._design_state(v1, reynolds, design_curves, h13)
+            before, state = state, self._design_state(v1, reynolds, design_curves, h13)
             f1 = np.log(state["brake_power"]) - np.log(p)
             dv = v1 - speed
             ok = np.abs(f1 - f0) > 0
             speed, f0, v1 = v1, f1, np.where(ok, v1 - f1 * dv / np.where(ok, f1 - f0, 1.0), v1)
-        speed = v1
-        state = self._design_state(speed, reynolds, design_curves, h13)
-        state["speed"], state["reynolds"], state["failed"] = speed, reynolds, outside
+        # the last secant step is about 1e-5 kn: the operating point there is the secant's
+        # straight line through the last two (1e-9 relative) rather than one more evaluation
+        state = _along_secant(before, state, speed - dv, speed, v1)
+        state["speed"], state["reynolds"], state["failed"] = v1, reynolds, outside
         return state
 
     def _interp(self, values, speed, grid):
@@ -668,6 +670,15 @@ class SharedSweepModel:
                 tol = 1e-9 * (nodes[-1] - nodes[0])
                 flag = flag | (fn < nodes[0] - tol) | (fn > nodes[-1] + tol)
         return flag
+
+
+def _along_secant(state_a, state_b, va, vb, v):
+    """The design states at speeds ``va`` and ``vb`` carried linearly to ``v`` (the flags
+    are ``state_b``'s)."""
+    with np.errstate(all="ignore"):
+        theta = np.where(vb != va, (v - vb) / (vb - va), 0.0)
+    return {k: b if b.dtype == bool else b + theta * (b - state_a[k])
+            for k, b in state_b.items()}
 
 
 def _compact(value, keep):
