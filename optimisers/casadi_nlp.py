@@ -54,6 +54,10 @@ TABLE_QUANTITIES = {
     "rel2": ("relative_motion_rms_over_lbp", 2),
     "vel2": ("relative_velocity_rms_over_sqrt_g_lbp", 2),
 }
+# every table quantity the seaway model uses at a speed and sea (cargo: every station)
+SEAKEEPING_KEYS = {**TABLE_QUANTITIES,
+                   **{f"acc{station}": ("acceleration_rms_over_g", station)
+                      for station in STATION_ACC}}
 
 
 def symbolic_series60_hull(lbp, lb, bt, cb, *, depth_over_draft=DEFAULT_DEPTH_OVER_DRAFT,
@@ -105,16 +109,28 @@ def seaway_block(opti: ca.Opti, hull: Hull, power_w, *, route: Route, table: Tab
     block = SeawayBlock(speeds=[], average_speed=None, fuel_per_metre=None, brake_power=[],
                         design={})
 
-    def table_value(key, speed, h):
-        quantity, station = TABLE_QUANTITIES[key]
-        fn = table_froude_number(speed, hull.lbp)
-        return table(quantity, station)(ca.vertcat(hull.lb, hull.bt, hull.cb, fn, h / hull.lbp))
+    at_point: dict = {}
+
+    def table_values(speed, h) -> dict:
+        """Every quantity of SEAKEEPING_KEYS at one speed and H13: one call of a
+        multi-output spline per table grid, shared by the resistance and the limits."""
+        key = (id(speed), float(h))
+        if key not in at_point:
+            fn = table_froude_number(speed, hull.lbp)
+            arg = ca.vertcat(hull.lb, hull.bt, hull.cb, fn, h / hull.lbp)
+            names = list(SEAKEEPING_KEYS)
+            values = {}
+            for spline, positions in table.stacked(SEAKEEPING_KEYS.values()):
+                out = spline(arg)
+                values.update({names[k]: out[row] for row, k in enumerate(positions)})
+            at_point[key] = values
+        return at_point[key]
 
     def resistance(speed, h):
         if traditional:  # calm water, clean hull (as Method(traditional=True))
             return calm_water_resistance(speed, hull, allow)
         return resistance_in_seaway(speed, hull, allow, wind_speed_of_fully_developed_sea(h),
-                                    table_value("added", speed, h))["total"]
+                                    table_values(speed, h)["added"])["total"]
 
     # the Froude and H13/LBP ranges that every quantity used covers
     ranges = [table.bounds(q) for q, _ in TABLE_QUANTITIES.values()]
@@ -176,8 +192,7 @@ def seaway_block(opti: ca.Opti, hull: Hull, power_w, *, route: Route, table: Tab
             block.constraints[(name, i)] = g
             opti.subject_to(g)
         if not traditional:
-            for name, margin in _motion_margins(table_value, v, h, hull, limits, e, vcr,
-                                                table):
+            for name, margin in _motion_margins(table_values(v, h), hull, limits, e, vcr):
                 g = margin >= 0
                 block.constraints[(name, i)] = g
                 opti.subject_to(g)
@@ -210,19 +225,17 @@ def _engine_constraints(kind, brake, n, rated_power, rated_n):
     raise UserError(f"unknown engine kind {kind!r}")
 
 
-def _motion_margins(table_value, v, h, hull, limits, e, vcr, table):
-    """The four limits of METHOD 1.6, as in design.motion_limits; cargo at every station."""
+def _motion_margins(values, hull, limits, e, vcr):
+    """The four limits of METHOD 1.6, as in design.motion_limits; cargo at every station.
+    ``values``: the table's quantities at the speed and sea (SEAKEEPING_KEYS)."""
     out = [("acceleration_crew",
-            acceleration_margin(table_value("acc15", v, h), limits.crew_rms_acceleration_g))]
-    fn = table_froude_number(v, hull.lbp)
+            acceleration_margin(values["acc15"], limits.crew_rms_acceleration_g))]
     for station in STATION_ACC:
-        acc = table("acceleration_rms_over_g", station)(
-            ca.vertcat(hull.lb, hull.bt, hull.cb, fn, h / hull.lbp))
         out.append((f"acceleration_cargo_station{station}",
-                    acceleration_margin(acc, limits.cargo_rms_acceleration_g)))
-    rel1 = table_value("rel1", v, h) * hull.lbp
-    rel2 = table_value("rel2", v, h) * hull.lbp
-    vel2 = table_value("vel2", v, h) * ca.sqrt(G * hull.lbp)
+                    acceleration_margin(values[f"acc{station}"], limits.cargo_rms_acceleration_g)))
+    rel1 = values["rel1"] * hull.lbp
+    rel2 = values["rel2"] * hull.lbp
+    vel2 = values["vel2"] * ca.sqrt(G * hull.lbp)
     out.append(("deck_wetness", deck_wetness_margin(hull.freeboard_station1, rel1, e,
                                                     limits.deck_wetness_probability)))
     out.append(("slamming", slamming_margin(hull.draft, rel2, vel2, vcr, e,
@@ -295,8 +308,11 @@ def _build(problem, traditional: bool) -> _Nlp:
                                   rho=RHO)
     engine = problem.engine(np.array([1.0]))  # kind, SFC, part load; the power is symbolic
     diameter = problem.method.propulsion.diameter_over_draft * hull.draft
+    # the table's hull axes are the design variables, held in their bounds by IPOPT: the
+    # table splines need only cover those ranges
+    hull_box = {axis: bounds[axis] for axis in ("lb", "bt", "cb")}
     block = seaway_block(opti, hull, power_kw * 1e3, route=problem.route,
-                         table=_interpolants(problem.table), method=problem.method,
+                         table=_interpolants(problem.table, hull_box), method=problem.method,
                          engine=engine, diameter=diameter, traditional=traditional)
     n_ships = None
     if problem.fleet_mode:
@@ -331,18 +347,18 @@ def _build(problem, traditional: bool) -> _Nlp:
 
 
 @functools.lru_cache(maxsize=4)
-def _interpolants_cached(table_id: int, table: SeakeepingTable) -> TableInterpolants:
-    return TableInterpolants(table)
+def _interpolants_cached(table_id: int, table: SeakeepingTable, box: tuple) -> TableInterpolants:
+    return TableInterpolants(table, dict(box))
 
 
-def _interpolants(table: SeakeepingTable) -> TableInterpolants:
-    return _interpolants_cached(id(table), table)
+def _interpolants(table: SeakeepingTable, box: dict) -> TableInterpolants:
+    return _interpolants_cached(id(table), table, tuple(sorted(box.items())))
 
 
 def _seeds(problem, traditional: bool, n_starts: int):
     """The best feasible designs of a coarse grid over the variables' bounds, with the
     reference ship model's state at each (design point and speeds) for warm starts."""
-    from optimisers.evaluate_batch import best, evaluate_batch
+    from optimisers.evaluate_batch import evaluate_batch
 
     grids = {name: np.linspace(lo, hi, SEED_GRID_POINTS)
              for name, (lo, hi) in problem.bounds.items()}
@@ -357,7 +373,7 @@ def _seeds(problem, traditional: bool, n_starts: int):
         raise ConvergenceError("CasADi optimiser: no design of the seeding grid could be "
                                "evaluated; check the design space")
     order = np.argsort(problem.sign * ok["criterion"].to_numpy(), kind="stable")
-    return ok.iloc[order[:n_starts]], best(frame, problem)
+    return ok.iloc[order[:n_starts]]
 
 
 def _seed_states(problem, seeds: pd.DataFrame, traditional: bool) -> list[dict]:
@@ -413,7 +429,7 @@ def optimise(problem, traditional: bool = False, n_starts: int = N_STARTS) -> di
     import time
 
     start = time.perf_counter()
-    seeds, seed_best = _seeds(problem, traditional, n_starts)
+    seeds = _seeds(problem, traditional, n_starts)
     nlp = _build(problem, traditional)
     outcomes, best_solution = [], None
     states = _seed_states(problem, seeds, traditional)

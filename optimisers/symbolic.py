@@ -25,7 +25,21 @@ from seakeeping_tables.table import AXES, QUANTITIES, SeakeepingTable
 MIN_POINTS = 4  # a cubic B-spline needs at least 4 points per axis
 
 
-def _bspline(name: str, grids: list[np.ndarray], values: np.ndarray) -> ca.Function:
+def _bspline(name: str, grids: list[np.ndarray], values: np.ndarray,
+             box: list | None = None) -> ca.Function:
+    """The cubic interpolating B-spline of ``values`` on ``grids``; ``values`` may carry one
+    more, leading axis: several quantities on the same grid, one spline of that many
+    outputs (CasADi then evaluates the basis once for all of them).
+
+    ``box``: per axis, None or the (lo, hi) range its argument is kept in (by the NLP's
+    variable bounds); the spline is then handed to CasADi with only the knot intervals
+    covering that range (and their coefficients): the same function there, fitted to the
+    whole table, and fewer numbers to build (see :func:`_crop`).
+    """
+    values = np.asarray(values, float)
+    stacked = values.ndim == len(grids) + 1
+    if not stacked:
+        values = values[None]
     for axis, g in enumerate(grids):
         if g.size < MIN_POINTS:
             raise UserError(f"{name}: axis {axis} has {g.size} points; the CasADi optimiser "
@@ -36,10 +50,10 @@ def _bspline(name: str, grids: list[np.ndarray], values: np.ndarray) -> ca.Funct
     # The tensor-product cubic interpolating spline (not-a-knot), fitted one axis at a time
     # with scipy (CasADi's own 'bspline' interpolant fits all axes at once and takes minutes
     # for a 5-D table); CasADi then evaluates it from knots and coefficients, with the
-    # first axis varying fastest (Fortran order).
-    coefficients = np.asarray(values, float)
+    # outputs varying fastest, then the first axis (Fortran order).
+    coefficients = values
     knots = []
-    for axis, g in enumerate(grids):
+    for axis, g in enumerate(grids, start=1):
         # The coefficients are linear in the values: the spline of the identity gives the
         # axis' inverse collocation matrix, applied to all the table's lines at once (a
         # small product; fitting the lines as right-hand sides took up to 0.15 s an axis)
@@ -47,16 +61,73 @@ def _bspline(name: str, grids: list[np.ndarray], values: np.ndarray) -> ca.Funct
                                    check_finite=False)
         coefficients = np.moveaxis(np.tensordot(basis.c, np.moveaxis(coefficients, axis, 0),
                                                 axes=(1, 0)), 0, axis)
-        knots.append(list(basis.t))
-    return ca.Function.bspline(name, knots, coefficients.ravel(order="F").tolist(),
-                               [3] * len(grids), 1, {})
+        knots.append(np.asarray(basis.t, float))
+    if box is not None:
+        knots, coefficients = _crop(knots, coefficients, box)
+    return _spline_function(name, knots, coefficients)
+
+
+def _crop(knots: list[np.ndarray], coefficients: np.ndarray, box: list, degree: int = 3):
+    """The knots and coefficients of a tensor-product B-spline (coefficients' axis 0: the
+    outputs) restricted to the knot intervals that cover each axis' range in ``box``
+    (None: the whole axis), with a margin of 1e-6 of the axis for the solver's bound
+    relaxation.  On interval j the spline depends on coefficients j - degree ... j only, and
+    CasADi evaluates a spline on the knots t[degree] ... t[-degree - 1], so the cropped
+    spline is the same function on the kept intervals."""
+    knots, slices = list(knots), [slice(None)] * coefficients.ndim
+    for axis, limits in enumerate(box):
+        if limits is None:
+            continue
+        t = knots[axis]
+        n = t.size - degree - 1  # coefficients along the axis
+        margin = 1e-6 * (t[-1] - t[0])
+        first, last = (int(np.clip(np.searchsorted(t, v, side="right") - 1, degree, n - 1))
+                       for v in (limits[0] - margin, limits[1] + margin))
+        slices[axis + 1] = slice(first - degree, last + 1)
+        knots[axis] = t[first - degree:last + degree + 2]
+    return knots, coefficients[tuple(slices)]
+
+
+def _spline_function(name: str, knots: list[np.ndarray], coefficients: np.ndarray,
+                     degrees: list[int] | None = None, *, jacobian: bool = True) -> ca.Function:
+    """A CasADi function of the tensor-product B-spline with these knots and coefficients
+    (axis 0 of ``coefficients``: the outputs; then one axis per knot vector).
+
+    Its Jacobian is given to CasADi explicitly, as the derivative B-splines along each axis
+    (coefficients differenced here in numpy): CasADi's own B-spline derivative computes the
+    same coefficients with sparse-matrix operations, about 0.15 s for each 5-D seakeeping
+    table on the first solve.  Higher derivatives (exact Hessians) are CasADi's own.
+    """
+    degrees = [3] * len(knots) if degrees is None else list(degrees)
+    m = coefficients.shape[0]
+    spline = ca.Function.bspline(name, [t.tolist() for t in knots],
+                                 coefficients.ravel(order="F").tolist(), degrees, m, {})
+    if not jacobian:
+        return spline
+    x = ca.MX.sym("x", len(knots))
+    columns = []
+    for axis, (t, p) in enumerate(zip(knots, degrees)):
+        # d/dx sum_i c_i B_i,p = sum_i p (c_i+1 - c_i) / (t_i+p+1 - t_i+1) B_i,p-1 on t[1:-1]
+        shape = [-1 if a == axis + 1 else 1 for a in range(coefficients.ndim)]
+        derivative = p * np.diff(coefficients, axis=axis + 1) / (t[p + 1:-1] - t[1:-p - 1]
+                                                                 ).reshape(shape)
+        columns.append(_spline_function(
+            f"{name}_d{axis}", [u[1:-1] if a == axis else u for a, u in enumerate(knots)],
+            derivative, [q - 1 if a == axis else q for a, q in enumerate(degrees)],
+            jacobian=False)(x))
+    out = ca.MX.sym("out", m)
+    jac = ca.Function(f"jac_{name}", [x, out], [ca.horzcat(*columns)])
+    return ca.Function(name, [x], [spline(x)], {"custom_jacobian": jac, "jac_penalty": 0})
 
 
 class TableInterpolants:
     """B-splines of one seakeeping table's quantities in (lb, bt, cb, froude, h13/LBP)."""
 
-    def __init__(self, table: SeakeepingTable):
+    def __init__(self, table: SeakeepingTable, box: dict | None = None):
+        """``box``: optional ranges of some axes (axis name -> (lo, hi)) that the arguments
+        stay in; the splines of :meth:`stacked` are then cropped to them (:func:`_bspline`)."""
         self.table = table
+        self.box = dict(box or {})
         self._cache: dict = {}
 
     def grid(self, quantity: str) -> dict[str, np.ndarray]:
@@ -74,6 +145,24 @@ class TableInterpolants:
             self._cache[key] = _bspline(name, [grid[a].values for a in AXES],
                                         grid.transpose(*AXES).values)
         return self._cache[key]
+
+    def stacked(self, keys) -> list[tuple[ca.Function, list[int]]]:
+        """Several (quantity, station) interpolants as few multi-output splines: one per
+        group of keys on the same grid, with the positions in ``keys`` of its outputs."""
+        keys = tuple(keys)
+        if keys not in self._cache:
+            groups: dict = {}
+            for k, (quantity, station) in enumerate(keys):
+                grid = self.table._grid(quantity, station).transpose(*AXES)
+                nodes = tuple(tuple(grid[a].values.tolist()) for a in AXES)
+                groups.setdefault(nodes, []).append((k, grid.values))
+            self._cache[keys] = [
+                (_bspline("seakeeping_" + "_".join(str(k) for k, _ in members),
+                          [np.asarray(n) for n in nodes], np.stack([v for _, v in members]),
+                          [self.box.get(a) for a in AXES]),
+                 [k for k, _ in members])
+                for nodes, members in groups.items()]
+        return self._cache[keys]
 
     def bounds(self, quantity: str) -> dict[str, tuple[float, float]]:
         return {a: (float(g[0]), float(g[-1])) for a, g in self.grid(quantity).items()}

@@ -36,6 +36,35 @@ def test_table_spline_is_exact_at_the_nodes(table):
         assert float(f(point)) == pytest.approx(float(grid.isel(idx)), rel=1e-9, abs=1e-12)
 
 
+def test_stacked_cropped_splines_and_their_jacobian(table):
+    """The multi-output spline of several quantities, cropped to a box of the hull axes,
+    is each quantity's own spline there; its explicit Jacobian is the derivative."""
+    from optimisers.casadi_nlp import SEAKEEPING_KEYS
+
+    keys = list(SEAKEEPING_KEYS.values())
+    box = {"lb": (6.0, 7.2), "bt": (2.9, 3.2), "cb": (0.66, 0.80)}
+    (stacked, positions), = TableInterpolants(table, box).stacked(keys)
+    single = TableInterpolants(table)
+    x = ca.MX.sym("x", 5)
+    jacobian = ca.Function("j", [x], [ca.jacobian(stacked(x), x)])
+    rng = np.random.default_rng(5)
+    for i in range(20):
+        point = np.array([rng.uniform(*box["lb"]), rng.uniform(*box["bt"]),
+                          rng.uniform(*box["cb"]), rng.uniform(0.02, 0.33),
+                          rng.uniform(0.01, 0.14)])
+        if i < 8:  # on the box's corners
+            point[:3] = [box[a][(i >> k) & 1] for k, a in enumerate(("lb", "bt", "cb"))]
+        values = np.array(stacked(point)).ravel()
+        for row, k in enumerate(positions):
+            assert values[row] == pytest.approx(float(single(*keys[k])(point)), rel=1e-12,
+                                                abs=1e-15)
+        step = 1e-6 * np.array([1.0, 1.0, 0.1, 0.1, 0.1])
+        fd = np.column_stack([(np.array(stacked(point + e)) - np.array(stacked(point - e)))
+                              .ravel() / (2 * e.max()) for e in np.diag(step)])
+        np.testing.assert_allclose(np.array(jacobian(point)), fd, rtol=1e-5,
+                                   atol=1e-7 * np.abs(fd).max())
+
+
 def test_series60_splines_reproduce_the_family():
     s60 = series60_interpolants()
     for cb, bt in ((0.6, 2.5), (0.675, 3.3), (0.8, 3.9)):
@@ -68,7 +97,10 @@ def test_nlp_reproduces_the_voluntary_speed_reduction(table):
         opti.set_initial(j, 0.55)
     for var, value in zip(block.design_variables, (19 * KN, 0.55, 0.8)):
         opti.set_initial(var, value)
-    opti.solver("ipopt", {"print_time": False}, {"print_level": 0, "sb": "yes"})
+    # limited-memory Hessians, as the optimiser (the exact Hessian of the table splines is
+    # CasADi's own second derivative, slow to set up)
+    opti.solver("ipopt", {"print_time": False}, {"print_level": 0, "sb": "yes",
+                                                 "hessian_approximation": "limited-memory"})
     sol = opti.solve()
     nlp_speeds = np.array([sol.value(v) for v in block.speeds]) / KN
     grid_speeds = ds["speed_with_motions_kn"].values[0]
