@@ -28,9 +28,10 @@ that work done once per hull:
    V = n J D / (1 - w); the root is where the propeller's KT equals J^2 times the hull's
    thrust loading (:func:`design.seaway.thrust_loading`) at that speed.  No inner solve for
    J, so each iterate costs a few polynomial evaluations and one resistance evaluation.  Sea
-   states are solved outward from the design sea state, each started from its neighbours
-   (Newton steps with the residual's derivative, safeguarded by a bracket); a design stops
-   iterating when it has converged, so its result does not depend on the batch.
+   states are solved outward from the design sea state, each started one Newton step from
+   its neighbour's last iterate (Newton steps with the residual's derivative, safeguarded by
+   a bracket); a design stops iterating when it has converged, so its result does not
+   depend on the batch.
 4. **Motion limits** (METHOD 1.6): the margins (:func:`design.motion_limits.motion_margins`
    through ``SeawayModel._margins``) are scanned per hull and sea state between the speed
    floor and the highest attainable speed of that hull's designs, and every change of
@@ -384,7 +385,7 @@ class SharedSweepModel:
         wake = SpeedTable.gather(self.wake, weights)
         t = SpeedTable.gather(self.thrust_deduction, weights)
         eta_r = SpeedTable.gather(self.eta_r, weights)
-        r = self.resistance(speed, weights, self.h_of, curves, h13)
+        r = self.resistance(speed, weights, None, curves, h13)  # None: per-design rows
         state = self._brake_power(speed, r, wake, t, eta_r,
                                   self.hmodel.diameter[self.h_of], reynolds)
         state.update(wake=wake, thrust_deduction=t, eta_r=eta_r)
@@ -409,8 +410,8 @@ class SharedSweepModel:
         design point's J starts the first), by :meth:`_solve_sea_state`.  Each later one
         starts one Newton step from the neighbour's last iterate: at a given J the speed is
         the engine's, whatever the sea, so the neighbour's calm-water and fouling parts hold
-        there and only the wind and added resistance are evaluated for the step (about a
-        quarter of a residual; it saves about one residual per sea state)."""
+        there and only the wind and added resistance are evaluated for the step (about half
+        a residual's cost; it saves about one residual per sea state)."""
         pitch, rn = design["pitch_ratio"], design["reynolds"]
         a = prop._kt_coefficients(pitch, self.area_ratio, self.blades, rn)
         b = prop._kq_coefficients(pitch, self.area_ratio, self.blades, rn)
@@ -483,7 +484,8 @@ class SharedSweepModel:
             if not still.any():
                 break
             if still.mean() < 0.5:
-                act, curves, p = act[still], curves.take(still), _compact(p, still)
+                keep = np.flatnonzero(still)
+                act, curves, p = act[keep], curves.take(keep), _compact(p, keep)
         return j, done, (x_last, calm_last)
 
     def _residual(self, j, p, curves, jj, calm_parts=None):
@@ -682,7 +684,7 @@ def _along_secant(state_a, state_b, va, vb, v):
 
 
 def _compact(value, keep):
-    """The designs ``keep`` (a mask) of per-design arrays, in nested lists, tuples and
+    """The designs ``keep`` (indices) of per-design arrays, in nested lists, tuples and
     dicts (scalars are shared)."""
     if isinstance(value, dict):
         return {k: _compact(v, keep) for k, v in value.items()}

@@ -293,7 +293,7 @@ class FroudeCurves:
         return np.arange(0, self.extrapolated.size * n, n).reshape(self.extrapolated.shape)
 
     def take(self, mask) -> FroudeCurves:
-        """The curves of the query points selected by a boolean mask (flattened)."""
+        """The curves of the query points selected by a boolean mask or indices (flattened)."""
         return FroudeCurves(self.quantity, self.table_name, self.froude_nodes,
                             self.values[mask], self.extrapolated[mask], self.extrapolate)
 
