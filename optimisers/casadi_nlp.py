@@ -253,9 +253,16 @@ N_STARTS = 2
 # often infeasible (it cannot carry the yearly cargo); IPOPT's infeasibility heuristics
 # prove it in about 40 iterations instead of 170, and leave the feasible solves' iterations
 # unchanged (liner study: 29, 20, 21 and 10 either way, the same optimum).
+# warm_start_init_point with the constraints' multipliers from zero: IPOPT keeps every start
+# (seed or previous solution) closer to where it is (pushed 1e-3 instead of 1e-2 into its
+# bounds) and starts the bound multipliers small; liner study 120 -> 82 iterations over the
+# five solves, the same optimum (carrying the multipliers over as well: 96).  tol stays
+# 1e-8: 1e-6 saves 4 iterations, but where two limits bind together (a constant-torque
+# engine's torque and rpm) their multipliers are then split differently enough to change
+# the reported active limit.
 IPOPT_OPTIONS = {"print_level": 0, "sb": "yes", "max_iter": 500, "tol": 1e-8,
                  "acceptable_tol": 1e-6, "hessian_approximation": "limited-memory",
-                 "expect_infeasible_problem": "yes"}
+                 "expect_infeasible_problem": "yes", "warm_start_init_point": "yes"}
 
 
 @dataclass
@@ -412,6 +419,7 @@ def _warm_start(nlp: _Nlp, problem, row, seed: dict, traditional: bool):
         opti.set_initial(var, float(v))
     for var, j in zip(block.advance_ratios, js):
         opti.set_initial(var, float(j))
+    opti.set_initial(opti.lam_g, 0.0)
     opti.set_value(nlp.objective_scale, max(abs(float(row["criterion"])), 1e-9))
     if nlp.fleet_bounds is not None:
         nlp.set_fleet(FLEET_RELAXED_BOUNDS)
@@ -524,6 +532,14 @@ def _start_values(nlp: _Nlp, sol) -> dict:
             "scale": float(sol.value(nlp.objective_scale))}
 
 
+def _restart(nlp: _Nlp, start: dict):
+    """Start the next solve from a previous solution's variables (the constraints'
+    multipliers from zero, see IPOPT_OPTIONS)."""
+    nlp.opti.set_initial(nlp.opti.x, start["x"])
+    nlp.opti.set_initial(nlp.opti.lam_g, 0.0)
+    nlp.opti.set_value(nlp.objective_scale, start["scale"])
+
+
 def _integer_fleet(nlp: _Nlp, problem, traditional: bool, value: float, result: dict):
     """Fleet mode: the NLP first relaxes the number of ships; here it is pinned at the
     integers on either side of the relaxed optimum and the NLP solved again (the fleet must
@@ -533,8 +549,7 @@ def _integer_fleet(nlp: _Nlp, problem, traditional: bool, value: float, result: 
     candidates = sorted({max(1, math.floor(relaxed)), max(1, math.ceil(relaxed))})
     outcomes, best = [], None
     for n in candidates:
-        nlp.opti.set_initial(nlp.opti.x, start["x"])
-        nlp.opti.set_value(nlp.objective_scale, start["scale"])
+        _restart(nlp, start)
         nlp.set_fleet((n, n))
         try:
             sol = nlp.opti.solve()
@@ -589,8 +604,7 @@ def _consistent(nlp: _Nlp, problem, traditional: bool, value: float, result: dic
             backoff[name] += BACKOFF_SAFETY * gap
             nlp.opti.set_value(nlp.backoff[name], backoff[name])
         start = result["_start"]
-        nlp.opti.set_initial(nlp.opti.x, start["x"])
-        nlp.opti.set_value(nlp.objective_scale, start["scale"])
+        _restart(nlp, start)
         if "_fleet_bounds" in result:
             nlp.set_fleet(result["_fleet_bounds"])
         try:
@@ -600,7 +614,7 @@ def _consistent(nlp: _Nlp, problem, traditional: bool, value: float, result: dic
             break
         value = float(sol.value(nlp.economics["criterion"]))
         outcomes.append({"backoff": dict(backoff), "status": sol.stats()["return_status"],
-                         "criterion": value})
+                         "criterion": value, "iterations": int(sol.stats()["iter_count"])})
         keep = {k: result[k] for k in ("fleet_ships", "fleet_ships_relaxed",
                                        "relaxed_criterion", "_fleet_bounds") if k in result}
         result = _extract(nlp, sol, problem, traditional)
