@@ -24,6 +24,7 @@ fixed to check the formulation against the grid evaluator):
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from dataclasses import dataclass, field, replace
@@ -127,10 +128,8 @@ def seaway_block(opti: ca.Opti, hull: Hull, power_w, *, route: Route, table: Tab
         return at_point[key]
 
     def resistance(speed, h):
-        if traditional:  # calm water, clean hull (as Method(traditional=True))
-            return calm_water_resistance(speed, hull, allow)
-        return resistance_in_seaway(speed, hull, allow, wind_speed_of_fully_developed_sea(h),
-                                    table_values(speed, h)["added"])["total"]
+        added = None if traditional else table_values(speed, h)["added"]
+        return _resistance(speed, h, hull, allow, added, traditional)
 
     # the Froude and H13/LBP ranges that every quantity used covers
     ranges = [table.bounds(q) for q, _ in TABLE_QUANTITIES.values()]
@@ -173,29 +172,25 @@ def seaway_block(opti: ca.Opti, hull: Hull, power_w, *, route: Route, table: Tab
                     "propulsive_efficiency": propulsive_efficiency(eta0_d, w, t, eta_r)}
 
     # -------------------------------------------------------------- sea states
-    e = limits.spectral_broadness
-    vcr = slamming_threshold_velocity(hull.lbp, limits.slamming_threshold_velocity_500ft_ms)
     fuel_rates = []
     rel_sfc = part_load_relative_sfc(engine.part_load)
+    sea_state = _SeaStateFunction(hull.rho, method, engine.kind, traditional)
+    hull_values = ca.vertcat(*(getattr(hull, f) for f in HULL_FIELDS))
+    point = ca.vertcat(w, t, eta_r, rn, pitch, diameter, available, n_d)
     for i, h in enumerate(h13):
         v, j = opti.variable(), opti.variable()
         opti.subject_to(opti.bounded(limits.minimum_speed_ms, v, SPEED_BOUNDS[1]))
         opti.subject_to(opti.bounded(0.02, j, 1.6))
         keep_in_table(v, h)
-        c = thrust_loading(resistance(v, h), v, w, t, diameter, hull.rho)
-        kt = prop.thrust_coefficient(j, pitch, p.area_ratio, p.blades, rn)
-        kq = prop.torque_coefficient(j, pitch, p.area_ratio, p.blades, rn)
-        opti.subject_to(kt - c * j**2 == 0)
-        pd, n = propeller_power(j, kq, v, w, diameter, hull.rho, eta_r)
-        brake = pd / p.shaft_efficiency
-        for name, g in _engine_constraints(engine.kind, brake, n, available, n_d):
+        tables = [] if traditional else [table_values(v, h)[k] for k in SEAKEEPING_KEYS]
+        out = sea_state(v, j, h, hull_values, point, ca.vertcat(*tables))
+        opti.subject_to(out["thrust_balance"] == 0)
+        margins = out["margins"]
+        for k, name in enumerate(sea_state.margin_names):
+            g = margins[k] >= 0
             block.constraints[(name, i)] = g
             opti.subject_to(g)
-        if not traditional:
-            for name, margin in _motion_margins(table_values(v, h), hull, limits, e, vcr):
-                g = margin >= 0
-                block.constraints[(name, i)] = g
-                opti.subject_to(g)
+        brake = out["brake_power"]
         block.speeds.append(v)
         block.advance_ratios.append(j)
         block.brake_power.append(brake)
@@ -206,10 +201,60 @@ def seaway_block(opti: ca.Opti, hull: Hull, power_w, *, route: Route, table: Tab
     return block
 
 
+def _resistance(speed, h, hull, allow, added, traditional: bool):
+    """Total resistance in a sea of H13 ``h`` with the table's added resistance ``added``;
+    traditional: calm water, clean hull (as Method(traditional=True))."""
+    if traditional:
+        return calm_water_resistance(speed, hull, allow)
+    return resistance_in_seaway(speed, hull, allow, wind_speed_of_fully_developed_sea(h),
+                                added)["total"]
+
+
 SPEED_BOUNDS = (1.0 * KN, 40.0 * KN)
+HULL_FIELDS = tuple(f.name for f in dataclasses.fields(Hull) if f.name != "rho")
 
 
-def _engine_constraints(kind, brake, n, rated_power, rated_n):
+class _SeaStateFunction:
+    """One sea state of :func:`seaway_block` (thrust balance, engine and motion-limit
+    margins, brake power) as a CasADi SX function of the speed V, advance ratio J, H13, the
+    hull, the design point's (w, t, eta_R, Rn, P/D, D, available power, n_d) and the table
+    quantities there (SEAKEEPING_KEYS' order): the same design functions traced once with
+    SX symbols for all the sea states (instead of once each with the NLP's MX symbols),
+    and evaluated by CasADi's scalar virtual machine inside the NLP."""
+
+    def __init__(self, rho, method: Method, engine_kind: str, traditional: bool):
+        p, allow, limits = method.propulsion, method.allowances, method.limits
+        v, j, h = ca.SX.sym("v"), ca.SX.sym("j"), ca.SX.sym("h13")
+        hull_sx = ca.SX.sym("hull", len(HULL_FIELDS))
+        point = ca.SX.sym("point", 8)
+        tables = ca.SX.sym("tables", 0 if traditional else len(SEAKEEPING_KEYS))
+        hull = Hull(**{f: hull_sx[k] for k, f in enumerate(HULL_FIELDS)}, rho=rho)
+        w, t, eta_r, rn, pitch, diameter, available, n_d = ca.vertsplit(point)
+        values = dict(zip(SEAKEEPING_KEYS, ca.vertsplit(tables)))
+        resistance = _resistance(v, h, hull, allow, values.get("added"), traditional)
+        c = thrust_loading(resistance, v, w, t, diameter, hull.rho)
+        kt = prop.thrust_coefficient(j, pitch, p.area_ratio, p.blades, rn)
+        kq = prop.torque_coefficient(j, pitch, p.area_ratio, p.blades, rn)
+        pd, n = propeller_power(j, kq, v, w, diameter, hull.rho, eta_r)
+        brake = pd / p.shaft_efficiency
+        margins = _engine_margins(engine_kind, brake, n, available, n_d)
+        if not traditional:
+            vcr = slamming_threshold_velocity(hull.lbp,
+                                              limits.slamming_threshold_velocity_500ft_ms)
+            margins += _motion_margins(values, hull, limits, limits.spectral_broadness, vcr)
+        self.margin_names = [name for name, _ in margins]
+        self.function = ca.Function(
+            "sea_state", [v, j, h, hull_sx, point, tables],
+            [kt - c * j**2, ca.vertcat(*(m for _, m in margins)), brake],
+            ["v", "j", "h13", "hull", "point", "tables"],
+            ["thrust_balance", "margins", "brake_power"])
+
+    def __call__(self, v, j, h, hull, point, tables) -> dict:
+        return self.function.call({"v": v, "j": j, "h13": h, "hull": hull, "point": point,
+                                   "tables": tables})
+
+
+def _engine_margins(kind, brake, n, rated_power, rated_n):
     """The engine limits of :func:`design.engine.engine_margin`, one smooth constraint each,
     as relative margins (>= 0), so that their multipliers are per unit of relative margin
     like the motion limits' (the torque-and-rpm minimum is split in two)."""
@@ -217,11 +262,11 @@ def _engine_constraints(kind, brake, n, rated_power, rated_n):
     rpm_margin = 1.0 - n / rated_n
     torque_margin = 1.0 - (brake / rated_power) * (rated_n / n)
     if kind == "constant_power":
-        return [("engine_power", power_margin >= 0)]
+        return [("engine_power", power_margin)]
     if kind == "constant_torque":
-        return [("engine_torque", torque_margin >= 0), ("engine_rpm", rpm_margin >= 0)]
+        return [("engine_torque", torque_margin), ("engine_rpm", rpm_margin)]
     if kind == "constant_rpm":
-        return [("engine_rpm", rpm_margin >= 0)]
+        return [("engine_rpm", rpm_margin)]
     raise UserError(f"unknown engine kind {kind!r}")
 
 
