@@ -311,6 +311,9 @@ def _require_numpy(*args):
 
 
 def _check_interval(name, values, lo, hi, detail=""):
+    if isinstance(values, (int, float)) and isinstance(lo, (int, float)) \
+            and isinstance(hi, (int, float)) and lo <= values <= hi:
+        return  # a plain constant (blades, area ratio): no array
     values = np.asarray(values, dtype=float)
     if values.size and np.ndim(lo) == 0 and np.ndim(hi) == 0 \
             and values.min() >= lo and values.max() <= hi:  # NaN fails both: checked below

@@ -86,7 +86,12 @@ _D_EXP = -0.9  # exponent d of Fn in RW, [HM82] and [H84]
 
 def _check(name, value, low=0.0, *, inclusive=False, high=None, high_open=False):
     """Raise OutOfRangeError unless low < value (<= if inclusive) and value <= high (<)."""
-    if value is None or bk.is_casadi(value):
+    if value is None:
+        return
+    if isinstance(value, (int, float)):  # a plain constant (rho, coefficients): no array
+        if _within(value, value, low, inclusive, high, high_open):
+            return
+    elif bk.is_casadi(value):
         return
     arr = np.asarray(value, dtype=float)
     if arr.size and _within(arr.min(), arr.max(), low, inclusive, high, high_open):
