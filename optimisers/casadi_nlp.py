@@ -20,6 +20,10 @@ fixed to check the formulation against the grid evaluator):
   METHOD 1.6 without any search;
 - the table's Froude and H13/LBP ranges as constraints (CasADi's B-spline returns 0 outside
   its grid, silently).
+
+A sea state's relations are traced once, with SX symbols, into one CasADi function that the
+NLP calls for every sea state (:class:`_SeaStateFunction`); the table quantities used there
+come from one multi-output spline call per sea state, outside it.
 """
 
 from __future__ import annotations
@@ -102,7 +106,7 @@ def _eta0_stationarity(j, pitch, c, area_ratio, blades, reynolds):
 def seaway_block(opti: ca.Opti, hull: Hull, power_w, *, route: Route, table: TableInterpolants,
                  method: Method, engine: Engine, diameter, traditional: bool = False) -> SeawayBlock:
     """Add one design's seaway model (variables and constraints) to ``opti``."""
-    p, allow, limits = method.propulsion, method.allowances, method.limits
+    p, limits = method.propulsion, method.limits
     h13 = np.array([0.0]) if traditional else route.h13_m
     fraction = np.array([1.0]) if traditional else route.fraction
     available = power_w / (1.0 + method.traditional_power_margin) if traditional else power_w
@@ -127,10 +131,6 @@ def seaway_block(opti: ca.Opti, hull: Hull, power_w, *, route: Route, table: Tab
             at_point[key] = values
         return at_point[key]
 
-    def resistance(speed, h):
-        added = None if traditional else table_values(speed, h)["added"]
-        return _resistance(speed, h, hull, allow, added, traditional)
-
     # the Froude and H13/LBP ranges that every quantity used covers
     ranges = [table.bounds(q) for q, _ in TABLE_QUANTITIES.values()]
     fn_range = (max(r["froude"][0] for r in ranges), min(r["froude"][1] for r in ranges))
@@ -152,30 +152,23 @@ def seaway_block(opti: ca.Opti, hull: Hull, power_w, *, route: Route, table: Tab
     opti.subject_to(opti.bounded(SPEED_BOUNDS[0], v_d, SPEED_BOUNDS[1]))
     opti.subject_to(opti.bounded(0.05, j_d, 1.6))
     opti.subject_to(opti.bounded(p.pitch_ratio_bounds[0], pitch, p.pitch_ratio_bounds[1]))
-    w, t, eta_r_hm = hull_propulsion_factors(v_d, hull, allow, diameter, p.area_ratio)
-    eta_r = eta_r_hm if p.relative_rotative_efficiency is None else p.relative_rotative_efficiency
     keep_in_table(v_d, design_h13)
-    c_d = thrust_loading(resistance(v_d, design_h13), v_d, w, t, diameter, hull.rho)
-    n_d = v_d * (1.0 - w) / (j_d * diameter)
-    rn = prop.reynolds_number_075R(v_d * (1.0 - w), n_d, diameter, p.area_ratio, p.blades)
-    rn = ca.fmax(rn, prop.REYNOLDS_RANGE[0])
-    kt_d = prop.thrust_coefficient(j_d, pitch, p.area_ratio, p.blades, rn)
-    kq_d = prop.torque_coefficient(j_d, pitch, p.area_ratio, p.blades, rn)
-    opti.subject_to(kt_d - c_d * j_d**2 == 0)
-    opti.subject_to(_eta0_stationarity(j_d, pitch, c_d, p.area_ratio, p.blades, rn) == 0)
-    pd_d, _ = propeller_power(j_d, kq_d, v_d, w, diameter, hull.rho, eta_r)
-    opti.subject_to(pd_d / p.shaft_efficiency == available)
-    eta0_d = j_d * kt_d / (2.0 * math.pi * kq_d)
-    block.design = {"speed": v_d, "advance_ratio": j_d, "pitch_ratio": pitch, "n": n_d,
-                    "eta0": eta0_d, "wake": w, "thrust_deduction": t, "eta_r": eta_r,
-                    "reynolds": rn,
-                    "propulsive_efficiency": propulsive_efficiency(eta0_d, w, t, eta_r)}
+    added_d = [] if traditional else [table_values(v_d, design_h13)["added"]]
+    hull_values = ca.vertcat(*(getattr(hull, f) for f in HULL_FIELDS))
+    design = _DesignPointFunction(hull.rho, method, traditional)(
+        v_d, j_d, pitch, design_h13, hull_values, diameter, available, ca.vertcat(*added_d))
+    for residual in ("thrust_balance", "eta0_stationarity", "power_balance"):
+        opti.subject_to(design[residual] == 0)
+    w, t, eta_r, rn, n_d = (design[k] for k in ("wake", "thrust_deduction", "eta_r",
+                                                "reynolds", "n"))
+    block.design = {"speed": v_d, "advance_ratio": j_d, "pitch_ratio": pitch,
+                    **{k: design[k] for k in ("n", "eta0", "wake", "thrust_deduction", "eta_r",
+                                              "reynolds", "propulsive_efficiency")}}
 
     # -------------------------------------------------------------- sea states
     fuel_rates = []
     rel_sfc = part_load_relative_sfc(engine.part_load)
     sea_state = _SeaStateFunction(hull.rho, method, engine.kind, traditional)
-    hull_values = ca.vertcat(*(getattr(hull, f) for f in HULL_FIELDS))
     point = ca.vertcat(w, t, eta_r, rn, pitch, diameter, available, n_d)
     for i, h in enumerate(h13):
         v, j = opti.variable(), opti.variable()
@@ -212,6 +205,53 @@ def _resistance(speed, h, hull, allow, added, traditional: bool):
 
 SPEED_BOUNDS = (1.0 * KN, 40.0 * KN)
 HULL_FIELDS = tuple(f.name for f in dataclasses.fields(Hull) if f.name != "rho")
+
+
+class _DesignPointFunction:
+    """The design point of :func:`seaway_block` (METHOD 1.4: w, t, eta_R and Rn at V_d,
+    the thrust balance on the design sea's loading, d eta0 / d(P/D) = 0 along it, brake
+    power = available power) as a CasADi SX function of V_d, J_d, P/D, the design H13, the
+    hull, D, the available power and the table's added resistance there (none for the
+    traditional design): the design functions traced with SX symbols, as
+    :class:`_SeaStateFunction`."""
+
+    def __init__(self, rho, method: Method, traditional: bool):
+        p, allow = method.propulsion, method.allowances
+        v_d, j_d, pitch, h = (ca.SX.sym(n) for n in ("v_d", "j_d", "pitch", "h13"))
+        hull_sx = ca.SX.sym("hull", len(HULL_FIELDS))
+        diameter, available = ca.SX.sym("diameter"), ca.SX.sym("available")
+        added = ca.SX.sym("added", 0 if traditional else 1)
+        hull = Hull(**{f: hull_sx[k] for k, f in enumerate(HULL_FIELDS)}, rho=rho)
+        w, t, eta_r_hm = hull_propulsion_factors(v_d, hull, allow, diameter, p.area_ratio)
+        eta_r = (eta_r_hm if p.relative_rotative_efficiency is None
+                 else ca.SX(p.relative_rotative_efficiency))
+        resistance = _resistance(v_d, h, hull, allow, None if traditional else added,
+                                 traditional)
+        c_d = thrust_loading(resistance, v_d, w, t, diameter, hull.rho)
+        n_d = v_d * (1.0 - w) / (j_d * diameter)
+        rn = prop.reynolds_number_075R(v_d * (1.0 - w), n_d, diameter, p.area_ratio, p.blades)
+        rn = ca.fmax(rn, prop.REYNOLDS_RANGE[0])
+        kt_d = prop.thrust_coefficient(j_d, pitch, p.area_ratio, p.blades, rn)
+        kq_d = prop.torque_coefficient(j_d, pitch, p.area_ratio, p.blades, rn)
+        pd_d, _ = propeller_power(j_d, kq_d, v_d, w, diameter, hull.rho, eta_r)
+        eta0_d = j_d * kt_d / (2.0 * math.pi * kq_d)
+        out = {"thrust_balance": kt_d - c_d * j_d**2,
+               "eta0_stationarity": _eta0_stationarity(j_d, pitch, c_d, p.area_ratio,
+                                                       p.blades, rn),
+               "power_balance": pd_d / p.shaft_efficiency - available,
+               "wake": w, "thrust_deduction": t, "eta_r": eta_r, "reynolds": rn, "n": n_d,
+               "eta0": eta0_d,
+               "propulsive_efficiency": propulsive_efficiency(eta0_d, w, t, eta_r)}
+        self.function = ca.Function(
+            "design_point", [v_d, j_d, pitch, h, hull_sx, diameter, available, added],
+            list(out.values()),
+            ["v_d", "j_d", "pitch", "h13", "hull", "diameter", "available", "added"],
+            list(out))
+
+    def __call__(self, v_d, j_d, pitch, h, hull, diameter, available, added) -> dict:
+        return self.function.call({"v_d": v_d, "j_d": j_d, "pitch": pitch, "h13": h,
+                                   "hull": hull, "diameter": diameter,
+                                   "available": available, "added": added})
 
 
 class _SeaStateFunction:
@@ -296,8 +336,9 @@ N_STARTS = 2
 # set up on the first solve, more than IPOPT's extra iterations (same optimum, measured).
 # expect_infeasible_problem: a fleet pinned at the integer below the relaxed optimum is
 # often infeasible (it cannot carry the yearly cargo); IPOPT's infeasibility heuristics
-# prove it in about 40 iterations instead of 170, and leave the feasible solves' iterations
-# unchanged (liner study: 29, 20, 21 and 10 either way, the same optimum).
+# prove it in about 40 iterations instead of 170 (28 with the warm-start initialisation
+# below), and leave the feasible solves' iterations unchanged (liner study: 29, 20, 21 and
+# 10 either way, the same optimum).
 # warm_start_init_point with the constraints' multipliers from zero: IPOPT keeps every start
 # (seed or previous solution) closer to where it is (pushed 1e-3 instead of 1e-2 into its
 # bounds) and starts the bound multipliers small; liner study 120 -> 82 iterations over the
