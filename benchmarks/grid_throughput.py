@@ -8,8 +8,11 @@ fuel -- and the economics, criterion and feasibility margins of every design
 (optimisers.grid.evaluate_chunk, the sweep evaluator of optimisers/sweep_model.py).
 Prints JSON {"designs_per_second": ..., "n_designs": ...}.
 
-    python benchmarks/grid_throughput.py [--n 40000] [--chunk-size 8000] [--reference]
+    python benchmarks/grid_throughput.py [--n 80000] [--chunk-size N] [--reference]
                                          [--written]
+
+The chunks are the study's (``[sweep] chunk_size``, what ``seadesign sweep`` runs) unless
+``--chunk-size`` is given.
 
 BLAS/OpenMP threads are pinned to one before numpy loads (one core).  ``--reference`` also
 times design.performance.SeawayModel on one chunk for comparison; ``--written`` also times
@@ -52,8 +55,9 @@ def _written(problem, chunks, chunk_size, path):
 
 def main():
     parser = argparse.ArgumentParser()
-    parser.add_argument("--n", type=int, default=40000, help="designs to evaluate")
-    parser.add_argument("--chunk-size", type=int, default=8000)
+    parser.add_argument("--n", type=int, default=80000, help="designs to evaluate")
+    parser.add_argument("--chunk-size", type=int, default=None,
+                        help="designs per chunk (default: the study's)")
     parser.add_argument("--study", type=Path, default=STUDY)
     parser.add_argument("--reference", action="store_true",
                         help="also time the reference SeawayModel on one chunk")
@@ -66,6 +70,8 @@ def main():
     from optimisers.problem import load_problem
 
     problem = load_problem(args.study)
+    if args.chunk_size is None:
+        args.chunk_size = problem.spec.sweep.chunk_size
     chunks = min(n_chunks(problem, args.chunk_size), -(-args.n // args.chunk_size))
     # warm-up: table and propeller caches, the Series 60 splines
     evaluate_batch(problem, problem.designs(0, 200))

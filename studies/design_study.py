@@ -176,7 +176,10 @@ class ConstraintsSpec(_Strict):
 
 
 class SweepSpec(_Strict):
-    chunk_size: int = Field(4096, ge=1)
+    # Designs evaluated together: large enough that numpy's per-call costs (about 50 ms a
+    # chunk) are shared out, small enough to stay in cache and to lose little on a kill
+    # (the liner sweep: 8,000 -> 20,000 is about 10 % faster, beyond that no faster).
+    chunk_size: int = Field(16384, ge=1)
 
 
 class DesignStudySpec(_Strict):
