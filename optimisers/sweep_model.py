@@ -372,8 +372,10 @@ class SharedSweepModel:
     def _interp(self, values, speed, grid):
         return SpeedTable.gather(values, grid.weights(self.h_of, speed))
 
-    def _invert(self, values, target, speed, grid, steps: int = 4):
-        """Speeds where a hull table's cubic interpolant equals ``target`` (Newton)."""
+    def _invert(self, values, target, speed, grid, steps: int = 3):
+        """Speeds where a hull table's cubic interpolant equals ``target`` (Newton: from the
+        design point's starts three steps leave about 2e-6 kn, and the results only start
+        the second pass)."""
         for _ in range(steps):
             weights, slope_weights = grid.weights_and_slope(self.h_of, speed)
             speed = speed - ((SpeedTable.gather(values, weights) - target)
