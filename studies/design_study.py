@@ -178,8 +178,8 @@ class ConstraintsSpec(_Strict):
 class SweepSpec(_Strict):
     # Designs evaluated together: large enough that numpy's per-call costs (about 50 ms a
     # chunk) are shared out, small enough to stay in cache and to lose little on a kill
-    # (the liner sweep: 4,096 about 17,000 designs/s, 8,000 about 25,000/s on a loaded
-    # machine; 8,000 -> 20,000 a few per cent more when quiet; 32,000 no faster).
+    # (the liner sweep on a loaded machine: 4,000 a chunk 17,000 designs/s, 8,000 21,000/s,
+    # 16,000 26,000/s; on a quiet one 8,000 -> 20,000 gains a few per cent, 32,000 none).
     chunk_size: int = Field(16384, ge=1)
 
 
