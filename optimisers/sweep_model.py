@@ -206,11 +206,8 @@ class SharedSweepModel:
         self.coarse = SpeedTable(SPEED_SEARCH_MS[0], SPEED_SEARCH_MS[1],
                                  (SPEED_NODES - 1) // COARSE_STRIDE + 1)
         self._hull_tables()
-        # the hull quantities the per-design iterations read, gathered once
-        self.per_design = {"lbp": self.hull.lbp[self.h_of], "beam": self.hull.beam[self.h_of],
-                           "wetted_surface": self.hull.wetted_surface[self.h_of],
-                           "wave": self._wave_rows(self.h_of),
-                           **{k: self.hm_hull[k][self.h_of] for k in ("lwl", "volume", "cp")}}
+        # the hull quantities the resistance reads (_hull_tables), gathered once per design
+        self.per_design = _compact(self.per_hull, self.h_of)
 
     # -------------------------------------------------------------- hull level
     def _hull_tables(self):
@@ -233,6 +230,9 @@ class SharedSweepModel:
         self.wave = wave_coefficients(**{k: hm[k] for k in (
             "lwl", "beam", "draft", "volume", "cp", "cm", "cwp", "lcb_percent")},
             variant=allow.hm_variant)
+        self.per_hull = {"lbp": self.hull.lbp, "beam": self.hull.beam,
+                         "wetted_surface": self.hull.wetted_surface, "wave": self.wave,
+                         **{k: hm[k] for k in ("lwl", "volume", "cp")}}
         self.appendage = 1.0 + allow.appendage_allowance
         self.smooth = self.calm - self.appendage * self._wave_resistance(
             v, np.arange(self.hull.lbp.size)[:, None])
@@ -241,10 +241,6 @@ class SharedSweepModel:
             np.broadcast_to(t, self.calm.shape)
         self.eta_r = np.broadcast_to(self.hmodel._eta_r(eta_r), self.calm.shape)
 
-    def _wave_rows(self, hull_rows):
-        return type(self.wave)(*(np.asarray(f)[hull_rows] if np.ndim(f) else f
-                                 for f in self.wave))
-
     def _rows(self, hull_rows):
         """Hull quantities for ``hull_rows`` (None: the designs, gathered once; a dict: those
         quantities already gathered, e.g. for the unconverged designs of a solve)."""
@@ -252,20 +248,13 @@ class SharedSweepModel:
             return self.per_design
         if isinstance(hull_rows, dict):
             return hull_rows
-        hm = self.hm_hull
-        return {"lbp": self.hull.lbp[hull_rows], "beam": self.hull.beam[hull_rows],
-                "wetted_surface": self.hull.wetted_surface[hull_rows],
-                "wave": self._wave_rows(hull_rows),
-                **{k: hm[k][hull_rows] for k in ("lwl", "volume", "cp")}}
+        return _compact(self.per_hull, hull_rows)
 
     def _wave_resistance(self, speed, hull_rows):
         h = self._rows(hull_rows)
         fn = speed / np.sqrt(G * h["lwl"])
         return wave_resistance(fn, h["wave"], volume=h["volume"], cp=h["cp"], rho=self.rho,
                                variant=self.method.allowances.hm_variant)
-
-    def _per_design(self, name):
-        return getattr(self.hull, name)[self.h_of]
 
     def resistance(self, speed, weights, hull_rows, curves, h13):
         """Total resistance [N] at speeds of designs (see :meth:`resistance_parts`)."""
@@ -284,7 +273,7 @@ class SharedSweepModel:
         calm = self.calm_resistance(speed, weights, hull_rows)
         if self.traditional:
             return (calm,)
-        return (calm, self.fouling_resistance(speed, hull_rows),
+        return (calm, self.fouling(speed, hull_rows),
                 *self.sea_resistance(speed, hull_rows, curves, h13, waves_slope))
 
     def calm_resistance(self, speed, weights, hull_rows):
@@ -292,7 +281,8 @@ class SharedSweepModel:
         return (SpeedTable.gather(self.smooth, weights)
                 + self.appendage * self._wave_resistance(speed, hull_rows))
 
-    def fouling_resistance(self, speed, hull_rows):
+    def fouling(self, speed, hull_rows):
+        """Fouling resistance [N] (design.resistance.fouling_resistance)."""
         return fouling_resistance(speed, self._rows(hull_rows)["wetted_surface"],
                                   dcf=self.method.allowances.fouling_dcf, rho=self.rho)
 
@@ -508,7 +498,7 @@ class SharedSweepModel:
             weights, slope_weights = self.table.weights_and_slope(p["hull"], v)
             calm_parts = (self.calm_resistance(v, weights, rows),
                           SpeedTable.gather(self.calm, slope_weights),
-                          self.fouling_resistance(v, rows))
+                          self.fouling(v, rows))
         calm, calm_slope, fouling = calm_parts
         h13 = self.problem.route.h13_m[jj]
         wind, waves, waves_slope = self.sea_resistance(v, rows, curves, h13, waves_slope=True)
@@ -686,8 +676,8 @@ def _along_secant(state_a, state_b, va, vb, v):
 
 
 def _compact(value, keep):
-    """The designs ``keep`` (indices) of per-design arrays, in nested lists, tuples and
-    dicts (scalars are shared)."""
+    """The rows ``keep`` (indices or a mask) of arrays in nested dicts, lists, tuples and
+    NamedTuples (scalars are shared)."""
     if isinstance(value, dict):
         return {k: _compact(v, keep) for k, v in value.items()}
     if isinstance(value, tuple) and hasattr(value, "_fields"):  # a NamedTuple
