@@ -404,16 +404,7 @@ class SharedSweepModel:
         the engine's, whatever the sea, so the neighbour's calm-water and fouling parts hold
         there and only the wind and added resistance are evaluated for the step (about half
         a residual's cost; it saves about one residual per sea state)."""
-        pitch, rn = design["pitch_ratio"], design["reynolds"]
-        a = prop._kt_coefficients(pitch, self.area_ratio, self.blades, rn)
-        b = prop._kq_coefficients(pitch, self.area_ratio, self.blades, rn)
-        j0 = prop.advance_ratio_at_zero_thrust(pitch, self.area_ratio, self.blades, rn)
-        # what the residual needs of each design (sliced to the unconverged designs)
-        par = {"a": a, "b": b, "da": _derivative(a), "db": _derivative(b),
-               "rated_p": self.service_power, "rated_n": design["n"],
-               "d": self.hmodel.diameter[self.h_of], "hull": self.h_of,
-               "rows": self.per_design,
-               **{k: design[k] for k in ("wake", "thrust_deduction", "eta_r")}}
+        par, j0 = self.residual_parameters(design)
         shape = (self.n, self.m)
         v_power, brake, converged = (np.full(shape, np.nan), np.full(shape, np.nan),
                                      np.zeros(shape, bool))
@@ -431,7 +422,7 @@ class SharedSweepModel:
                 j = np.where((j > lo) & (j < hi), j, x)  # NaN too
             j = np.clip(j, 0.05 * j0, 0.99 * j0)
             j, done, last[jj] = self._solve_sea_state(j, lo, hi, par, curves, jj)
-            kq = prop._horner(b, j)  # the operating point at the accepted J
+            kq = prop._horner(par["b"], j)  # the operating point at the accepted J
             n = limit_revolutions(self.engine.kind, kq, par["rated_p"], par["rated_n"],
                                   par["d"], self.rho, par["eta_r"], self.eta_s)
             v = n * j * par["d"] / (1.0 - par["wake"])
@@ -440,6 +431,20 @@ class SharedSweepModel:
         inside = (v_power >= SPEED_SEARCH_MS[0]) & (v_power <= SPEED_SEARCH_MS[1])
         failed = ~(converged & inside).all(axis=1)
         return np.where(failed[:, None], np.nan, v_power), brake, failed
+
+    def residual_parameters(self, design: dict):
+        """What :meth:`_residual` needs of each design (the solves slice it to the
+        unconverged designs), and the advance ratio of zero thrust (the brackets' top)."""
+        pitch, rn = design["pitch_ratio"], design["reynolds"]
+        a = prop._kt_coefficients(pitch, self.area_ratio, self.blades, rn)
+        b = prop._kq_coefficients(pitch, self.area_ratio, self.blades, rn)
+        j0 = prop.advance_ratio_at_zero_thrust(pitch, self.area_ratio, self.blades, rn)
+        par = {"a": a, "b": b, "da": _derivative(a), "db": _derivative(b),
+               "rated_p": self.service_power, "rated_n": design["n"],
+               "d": self.hmodel.diameter[self.h_of], "hull": self.h_of,
+               "rows": self.per_design,
+               **{k: design[k] for k in ("wake", "thrust_deduction", "eta_r")}}
+        return par, j0
 
     def _solve_sea_state(self, j, lo, hi, par, curves, jj):
         """The advance ratio at the engine's limit in sea state ``jj``, from ``j`` within
