@@ -54,6 +54,32 @@ class Route:
         object.__setattr__(self, "h13_m", h13)
         object.__setattr__(self, "fraction", fraction / total)
 
+    # The sea states as the ship model meets them (the interface of
+    # design.climate_route.ClimateRoute): head seas, the one-parameter PM of each H13 (no
+    # period: NaN), the wind of the fully developed sea from ahead, no course change; the
+    # fractions are shares of the distance sailed.
+    averaging = "distance"
+
+    @property
+    def tp_s(self) -> np.ndarray:
+        return np.full(self.h13_m.size, np.nan)
+
+    @property
+    def heading_deg(self) -> np.ndarray:
+        return np.full(self.h13_m.size, 180.0)
+
+    @property
+    def wind_angle_rad(self) -> np.ndarray:
+        return np.zeros(self.h13_m.size)
+
+    @property
+    def course_factor(self) -> np.ndarray:
+        return np.ones(self.h13_m.size)
+
+    @property
+    def leg(self) -> np.ndarray:
+        return np.full(self.h13_m.size, self.name, dtype=object)
+
     @property
     def most_frequent_h13_m(self) -> float:
         return float(self.h13_m[np.argmax(self.fraction)])
@@ -61,6 +87,14 @@ class Route:
     @property
     def wind_speed_ms(self) -> np.ndarray:
         return wind_speed_of_fully_developed_sea(self.h13_m)
+
+    def design_sea_state(self, h13_m: float | None = None) -> dict:
+        """The propeller's design sea state (METHOD 1.4): the most frequent H13 unless
+        given, head seas, the wind of its fully developed sea from ahead."""
+        h = self.most_frequent_h13_m if h13_m is None else float(h13_m)
+        return {"h13_m": h, "tp_s": np.nan, "heading_deg": 180.0,
+                "wind_speed_ms": float(wind_speed_of_fully_developed_sea(h)),
+                "wind_angle_rad": 0.0}
 
 
 def builtin_routes() -> dict[str, Route]:

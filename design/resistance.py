@@ -67,7 +67,7 @@ __all__ = [
     "bulb_resistance", "transom_resistance", "hm_correlation_allowance",
     "HoltropMennenResult", "holtrop_mennen", "wake_fraction", "thrust_deduction",
     "relative_rotative_efficiency", "PropulsionFactors", "propulsion_factors",
-    "fouling_resistance", "wind_resistance",
+    "fouling_resistance", "wind_resistance", "wind_resistance_at_angle",
 ]
 
 VARIANTS = ("1982", "1984")
@@ -529,6 +529,46 @@ def wind_resistance(speed_ms, wind_speed_ms, beam, coefficient=WIND_COEFFICIENT)
     _check("coefficient", coefficient, inclusive=True)
     relative = speed_ms + wind_speed_ms
     return 0.5 * coefficient * _WIND_SI_FACTOR * beam**2 * relative**2
+
+
+def wind_resistance_at_angle(speed_ms, wind_speed_ms, wind_angle_rad, beam, coefficient,
+                            ship_type="cargo_vessel_loaded", lateral_over_frontal_area=7.0):
+    """Wind resistance [N] in a true wind from any direction (0 = ahead): the 1972 head-wind
+    resistance of the relative wind speed times Blendermann's (1994) longitudinal
+    coefficient at the relative wind angle over its head-wind value,
+
+        R = 0.5 c B^2 V_R^2 C_X(psi_R) / C_X(0)  (paper's units, converted once),
+
+    so that the 1972 magnitude (c B^2 = C_X(0) A_F in the paper's units) is kept and
+    Blendermann's data for ``ship_type`` give the dependence on the angle
+    (design/wind_loads.py; A_L / A_F = ``lateral_over_frontal_area``).  Head wind
+    (angle 0) gives :func:`wind_resistance` exactly; a following wind stronger than the
+    ship's speed pushes (negative resistance)."""
+    from design.wind_loads import (blendermann_coefficients, longitudinal_wind_coefficient,
+                                   relative_wind)
+
+    if not bk.is_casadi(wind_angle_rad) and not np.any(wind_angle_rad):
+        return wind_resistance(speed_ms, wind_speed_ms, beam, coefficient)  # head wind
+    _check("speed_ms", speed_ms, inclusive=True)
+    _check("wind_speed_ms", wind_speed_ms, inclusive=True)
+    _check("beam", beam)
+    c = blendermann_coefficients(ship_type)
+    relative, angle = relative_wind(wind_speed_ms, wind_angle_rad, speed_ms)
+    ratio = (longitudinal_wind_coefficient(angle, c, 1.0, lateral_over_frontal_area)
+             / longitudinal_wind_coefficient(0.0, c, 1.0, lateral_over_frontal_area))
+    return 0.5 * coefficient * _WIND_SI_FACTOR * beam**2 * relative**2 * ratio
+
+
+def wind_resistance_at_angle_slope(wind_n, speed_ms, wind_speed_ms, wind_angle_rad):
+    """d(wind resistance)/dV [N s/m], the coefficient held at its angle: R goes with
+    V_R^2 = U^2 + V^2 + 2 U V cos(psi), so 2 R (V + U cos psi) / V_R^2 (exact in head wind,
+    where it is :func:`wind_resistance_slope`; the Newton solves that use it are
+    safeguarded)."""
+    if not bk.is_casadi(wind_angle_rad) and not np.any(wind_angle_rad):
+        return wind_resistance_slope(wind_n, speed_ms, wind_speed_ms)  # head wind
+    along = speed_ms + wind_speed_ms * bk.cos(wind_angle_rad)
+    relative2 = along**2 + (wind_speed_ms * bk.sin(wind_angle_rad)) ** 2
+    return 2.0 * wind_n * along / relative2
 
 
 def fouling_resistance_slope(fouling_n, speed_ms):

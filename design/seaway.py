@@ -12,7 +12,8 @@ from dataclasses import dataclass
 
 from design import backend as bk
 from design.hull import SERIES60_LWL_OVER_LBP, Hull
-from design.resistance import fouling_resistance, holtrop_mennen, propulsion_factors, wind_resistance
+from design.resistance import (fouling_resistance, holtrop_mennen, propulsion_factors,
+                               wind_resistance_at_angle)
 from design.units import G, NU_SEA_WATER
 
 
@@ -24,6 +25,9 @@ class Allowances:
     correlation_allowance: float = 0.0004  # dCF
     fouling_dcf: float = 0.00015  # a year's average between yearly dry-dockings
     wind_coefficient: float = 0.00435  # paper's units: R[lb] = 0.5 c B[ft]^2 VR[kn]^2
+    # the dependence on the wind angle (beam and following winds of a climate route):
+    # Blendermann (1994) for this ship type, design/data/blendermann_1994_wind.csv
+    wind_ship_type: str = "cargo_vessel_loaded"
     c_stern: float = 0.0  # Holtrop & Mennen afterbody form: Series 60 'normal' sections
     hm_variant: str = "1982"
     nu: float = NU_SEA_WATER
@@ -68,9 +72,21 @@ def added_resistance(value_nd, lbp, rho):
     return value_nd * 1e-3 * rho * G * lbp**3
 
 
+def wind_in_seaway(speed_ms, hull: Hull, allow: Allowances, wind_speed_ms, wind_angle_rad):
+    """Wind resistance [N] of the hull (:func:`design.resistance.wind_resistance_at_angle`:
+    the 1972 formula in head wind, Blendermann's angle dependence for the ship type, the
+    lateral over the frontal area taken as L/B: the projections' mean heights alike)."""
+    return wind_resistance_at_angle(speed_ms, wind_speed_ms, wind_angle_rad, hull.beam,
+                                    allow.wind_coefficient, allow.wind_ship_type,
+                                    hull.lbp / hull.beam)
+
+
 def resistance_in_seaway(speed_ms, hull: Hull, allow: Allowances, wind_speed_ms,
-                         added_resistance_nd, traditional: bool = False):
+                         added_resistance_nd, traditional: bool = False, wind_angle_rad=0.0):
     """Components of the resistance [N] in a sea state; ``total`` is their sum.
+
+    The true wind ``wind_speed_ms`` comes from ``wind_angle_rad`` (0: ahead, the 1972
+    model; :func:`wind_resistance`).
 
     ``traditional``: the traditional way of design (no seakeeping in the loop): calm water
     and a clean hull in every sea state (fouling, wind and waves zero; the sea's arguments
@@ -83,7 +99,7 @@ def resistance_in_seaway(speed_ms, hull: Hull, allow: Allowances, wind_speed_ms,
                 "total": calm}
     fouling = fouling_resistance(speed_ms, hull.wetted_surface, dcf=allow.fouling_dcf,
                                  rho=hull.rho)
-    wind = wind_resistance(speed_ms, wind_speed_ms, hull.beam, allow.wind_coefficient)
+    wind = wind_in_seaway(speed_ms, hull, allow, wind_speed_ms, wind_angle_rad)
     waves = added_resistance(added_resistance_nd, hull.lbp, hull.rho)
     return {"calm_water": calm, "fouling": fouling, "wind": wind, "waves": waves,
             "total": calm + fouling + wind + waves}

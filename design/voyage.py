@@ -1,7 +1,11 @@
 """Route averages: speed and fuel over a route's sea states (METHOD 1.7 - 1.8).
 
 The fractions f_i of a route's histogram are fractions of the distance sailed in each sea
-state, so the time spent in sea state i is proportional to f_i / V_i (METHOD 1.7).  The
+state, so the time spent in sea state i is proportional to f_i / V_i (METHOD 1.7).  A
+climate's frequencies are fractions of the *time* t_i (wave observations in time,
+design/climate_route.py): the average speed made good is then sum_i t_i c_i V_i, with c_i
+the speed made good per unit speed through the water (a course change in heavy weather,
+:func:`time_average_speed`), and the fuel per distance sum_i t_i r_i / sum_i t_i c_i V_i.  The
 relations are written for numpy and CasADi alike: ``speed`` and ``fuel_rate`` carry the sea
 states on their last axis (numpy) or are lists of per-sea-state expressions (CasADi).
 """
@@ -42,3 +46,29 @@ def fuel_per_distance(speed, fraction, fuel_rate):
     m = len(fraction)
     return _sum(f * r / v for f, r, v in zip(fraction, _columns(fuel_rate, m),
                                              _columns(speed, m)))
+
+
+def time_average_speed(speed, time_fraction, course_factor):
+    """sum_i t_i c_i V_i: the mean speed made good along the route."""
+    m = len(time_fraction)
+    return _sum(t * c * v for t, c, v in zip(time_fraction, course_factor,
+                                             _columns(speed, m)))
+
+
+def time_fuel_per_distance(speed, time_fraction, fuel_rate, course_factor):
+    """sum_i t_i r_i / sum_i t_i c_i V_i [kg/m]: fuel per unit distance made good."""
+    m = len(time_fraction)
+    burnt = _sum(t * r for t, r in zip(time_fraction, _columns(fuel_rate, m)))
+    return burnt / time_average_speed(speed, time_fraction, course_factor)
+
+
+def averages(speed, fuel_rate, route):
+    """(average speed made good, fuel per distance made good) over ``route``'s sea states,
+    by its ``averaging`` ("distance": the 1972 histogram; "time": a climate)."""
+    f = route.fraction
+    if route.averaging == "time":
+        c = route.course_factor
+        return (time_average_speed(speed, f, c),
+                None if fuel_rate is None else time_fuel_per_distance(speed, f, fuel_rate, c))
+    return (route_average_speed(speed, f),
+            None if fuel_rate is None else fuel_per_distance(speed, f, fuel_rate))

@@ -52,6 +52,7 @@ from design.ship_model.sea_curves import MODEL_QUANTITIES, TABLE_QUANTITIES
 from design.ship_model.stages import design_point_stage, limit_margins, operating_stage
 from design.units import KN, NAUTICAL_MILE, RHO_SEA_WATER as RHO, TONNE
 from design.voyage import fuel_per_distance, route_average_speed
+from design.wind_loads import wind_speed_of_fully_developed_sea
 from design.splines import TableInterpolants
 
 # the ship model's table quantities (design.ship_model.sea_curves), the cargo acceleration at
@@ -184,7 +185,8 @@ class _DesignPointFunction:
         added = ca.SX.sym("added", 0 if traditional else 1)
         hull = Hull(**{f: hull_sx[k] for k, f in enumerate(HULL_FIELDS)}, rho=rho)
         stage = design_point_stage(v_d, j_d, pitch, hull=hull, method=method,
-                                   diameter=diameter, service_power_w=available, h13_m=h,
+                                   diameter=diameter, service_power_w=available,
+                                   wind_speed_ms=wind_speed_of_fully_developed_sea(h),
                                    added_resistance_nd=None if traditional else added)
         # the pitch rule's smooth form: eta0 stationary in P/D along the loading curve
         stationarity = prop.efficiency_stationarity(j_d, pitch, stage["loading"], p.area_ratio,
@@ -220,7 +222,8 @@ class _SeaStateFunction:
         hull = Hull(**{f: hull_sx[k] for k, f in enumerate(HULL_FIELDS)}, rho=rho)
         w, t, eta_r, rn, pitch, diameter, available, n_d = ca.vertsplit(point)
         values = dict(zip(SPLINE_KEYS, ca.vertsplit(tables)))
-        state = operating_stage(v, j, hull=hull, method=method, h13_m=h,
+        state = operating_stage(v, j, hull=hull, method=method,
+                                wind_speed_ms=wind_speed_of_fully_developed_sea(h),
                                 added_resistance_nd=values.get("added"), wake=w,
                                 thrust_deduction=t, eta_r=eta_r, reynolds=rn, pitch_ratio=pitch,
                                 diameter=diameter)

@@ -47,7 +47,7 @@ def test_design_point_satisfies_the_exact_balances(liner):
     stage = design_point_stage(
         d["speed"], d["advance_ratio"], d["pitch_ratio"], hull=model.hull,
         method=model.method, diameter=model.diameter, service_power_w=model.service_power,
-        h13_m=model.design_h13, added_resistance_nd=model._added_at(
+        wind_speed_ms=model.stage.design_wind[0], added_resistance_nd=model._added_at(
             np.repeat(d["speed"][:, None], model.route.h13_m.size, axis=1))[:, 0],
         reynolds=d["reynolds"])  # the first pass's (METHOD 1.4's two passes)
     # the design sea state is the route's first (its most frequent)

@@ -39,10 +39,10 @@ INVERSE_NEWTON_STEPS = 3  # on the interpolant: from pass 1's starts, about 2e-6
 def design_point(stage: HullStage, service_power_w) -> dict:
     """The design point of every design (arrays (n,)): speed, P/D, J, eta0, n, w, t,
     eta_R, eta_D, brake power, Rn, ``pitch_at_bound`` and ``failed``."""
-    h13 = stage.design_h13
+    wind = stage.design_wind
     coarse = SpeedTable(SPEED_BRACKET_MS[0], SPEED_BRACKET_MS[1],
                         (stage.speeds.nodes - 1) // COARSE_STRIDE + 1)
-    brake1, rn1 = _first_pass(stage, coarse, h13)
+    brake1, rn1 = _first_pass(stage, coarse, wind)
     h_of, n = stage.h_of, stage.h_of.size
     # invert pass 1 for each design's power: log-log linear in the bracketing cell
     b = brake1[h_of]
@@ -65,12 +65,12 @@ def design_point(stage: HullStage, service_power_w) -> dict:
     # nearly constant factor near the root: the first step inverts the pass-1 curve for
     # P / factor (its curvature included), the second is a secant step.
     curves = stage.design_sea.added.take((h_of, np.zeros(n, np.intp)))  # (n,)
-    state = design_state(stage, speed, reynolds, curves, h13)
+    state = design_state(stage, speed, reynolds, curves, wind)
     f0 = np.log(state["brake_power"]) - np.log(p)
     factor = np.log(state["brake_power"]) - _interp(stage, log_brake1, speed, coarse)
     v1 = _invert(stage, log_brake1, np.log(p) - factor, speed, coarse)
     for _ in range(SECANT_STEPS):
-        before, state = state, design_state(stage, v1, reynolds, curves, h13)
+        before, state = state, design_state(stage, v1, reynolds, curves, wind)
         f1 = np.log(state["brake_power"]) - np.log(p)
         dv = v1 - speed
         ok = np.abs(f1 - f0) > 0
@@ -85,14 +85,14 @@ def design_point(stage: HullStage, service_power_w) -> dict:
     return state
 
 
-def _first_pass(stage: HullStage, coarse: SpeedTable, h13):
+def _first_pass(stage: HullStage, coarse: SpeedTable, wind):
     """Brake power and blade Reynolds number of every hull at the coarse nodes (pass 1:
     the pitch table at Rn = 2e6)."""
     v = coarse.speed[None, :]
     rows = np.arange(stage.n_hulls)[:, None]
     weights = stage.speeds.weights(rows, v)
     curves = _repeat(stage.design_sea.added, coarse.nodes)
-    r = stage.resistance(v, weights, rows, curves, h13)
+    r = stage.resistance(v, weights, rows, curves, wind)
     wake, t, eta_r = (x[:, ::COARSE_STRIDE] for x in (stage.wake, stage.thrust_deduction,
                                                        stage.eta_r))
     diameter = stage.diameter[:, None]
@@ -123,13 +123,13 @@ def _invert(stage, values, target, speed, grid, steps: int = INVERSE_NEWTON_STEP
     return np.clip(np.where(np.isfinite(speed), speed, SPEED_BRACKET_MS[0]), *SPEED_BRACKET_MS)
 
 
-def design_state(stage: HullStage, speed, reynolds, curves, h13) -> dict:
+def design_state(stage: HullStage, speed, reynolds, curves, wind) -> dict:
     """The designs' state with the best propeller at speeds (n,) in the design sea."""
     weights = stage.speeds.weights(stage.h_of, speed)
     wake = SpeedTable.gather(stage.wake, weights)
     t = SpeedTable.gather(stage.thrust_deduction, weights)
     eta_r = SpeedTable.gather(stage.eta_r, weights)
-    r = stage.resistance(speed, weights, None, curves, h13)  # None: per-design rows
+    r = stage.resistance(speed, weights, None, curves, wind)  # None: per-design rows
     state = _brake_power(stage, speed, r, wake, t, eta_r, stage.diameter[stage.h_of],
                          reynolds)
     state.update(wake=wake, thrust_deduction=t, eta_r=eta_r)

@@ -27,11 +27,10 @@ import numpy as np
 
 from design import propeller as prop
 from design.environment import Route
-from design.wind_loads import wind_speed_of_fully_developed_sea
 from design.hull import Hull
 from design.propeller_design import optimum_pitch_table
 from design.resistance import (fouling_resistance, wave_coefficients, wave_resistance,
-                               wind_resistance)
+                               wind_resistance_at_angle)
 from design.seakeeping_table import SeakeepingTable
 from design.seaway import (added_resistance, calm_water_resistance, holtrop_mennen_hull,
                            hull_propulsion_factors, table_froude_number)
@@ -146,14 +145,20 @@ class HullStage:
         self.given_thrust_deduction = None if thrust_deduction is None else thrust_deduction[first]
         self.rho = hull.rho
         self.blades, self.area_ratio, self.eta_s = p.blades, p.area_ratio, p.shaft_efficiency
-        self.design_h13 = method.design_sea_h13_m(route)
-        self.sea = SeaCurves.interpolated(table, self.hull, route.h13_m[None, :])
+        design = route.design_sea_state(method.design_h13_m)
+        self.design_h13 = design["h13_m"]
+        self.sea = SeaCurves.of_sea_states(table, self.hull, route)
+        # the wind of every sea state and of the design sea state: (speed, angle from ahead)
+        self.wind = (route.wind_speed_ms, route.wind_angle_rad)
+        self.design_wind = (design["wind_speed_ms"], design["wind_angle_rad"])
         # the design sea state is usually one of the route's (its most frequent): its curves
         # are then those already interpolated
-        same = np.flatnonzero(route.h13_m == self.design_h13)
+        same = np.flatnonzero((route.h13_m == design["h13_m"])
+                              & ((route.tp_s == design["tp_s"])
+                                 | (np.isnan(route.tp_s) & np.isnan(design["tp_s"])))
+                              & (route.heading_deg == 180.0))
         self.design_sea = (self.sea.added_in(int(same[0])) if same.size else
-                           SeaCurves.interpolated(table, self.hull,
-                                                  np.array([[self.design_h13]]), motions=False))
+                           SeaCurves.of_sea_states(table, self.hull, design, motions=False))
         self.speeds = SpeedTable(SPEED_BRACKET_MS[0], SPEED_BRACKET_MS[1], SPEED_NODES)
         self._speed_tables()
         self.per_design = compact(self.per_hull, self.h_of)  # gathered once per design
@@ -214,25 +219,30 @@ class HullStage:
                                variant=self.method.allowances.hm_variant)
 
     # -------------------------------------------------------------- resistance
-    def resistance(self, speed, weights, hull_rows, curves, h13):
+    def wind_of(self, sea_state):
+        """(true wind speed [m/s], its angle from ahead [rad]) of route sea states (indices)."""
+        return self.wind[0][sea_state], self.wind[1][sea_state]
+
+    def resistance(self, speed, weights, hull_rows, curves, wind):
         """Total resistance [N] at speeds of designs (see :meth:`resistance_parts`)."""
-        parts = self.resistance_parts(speed, weights, hull_rows, curves, h13)
+        parts = self.resistance_parts(speed, weights, hull_rows, curves, wind)
         return parts[0] if self.traditional else sum(parts)
 
-    def resistance_parts(self, speed, weights, hull_rows, curves, h13):
+    def resistance_parts(self, speed, weights, hull_rows, curves, wind):
         """(calm water, fouling, wind, waves) [N] at speeds of designs: the components of
         design.seaway.resistance_in_seaway, calm water from the hull table (traditional:
         calm water alone).
 
         ``hull_rows`` index the distinct hulls (broadcast against ``speed``; None: the
         designs); ``weights`` are the speed table's for those rows; ``curves`` the
-        added-resistance FroudeCurves for those points.
+        added-resistance FroudeCurves for those points; ``wind`` (speed, angle) of their
+        sea states (:meth:`wind_of`).
         """
         calm = self.calm_resistance(speed, weights, hull_rows)
         if self.traditional:
             return (calm,)
         return (calm, self.fouling(speed, hull_rows),
-                *self.sea_resistance(speed, hull_rows, curves, h13))
+                *self.sea_resistance(speed, hull_rows, curves, wind))
 
     def calm_resistance(self, speed, weights, hull_rows):
         """Calm-water resistance [N]: the hull table's smooth part plus the exact RW."""
@@ -244,12 +254,14 @@ class HullStage:
         return fouling_resistance(speed, self._rows(hull_rows)["wetted_surface"],
                                   dcf=self.method.allowances.fouling_dcf, rho=self.rho)
 
-    def sea_resistance(self, speed, hull_rows, curves, h13, waves_slope=False):
+    def sea_resistance(self, speed, hull_rows, curves, wind, waves_slope=False):
         """(wind, waves[, d(waves)/dV]) [N]: the parts that depend on the sea state
         (the table is piecewise linear in Fn)."""
         h = self._rows(hull_rows)
-        wind = wind_resistance(speed, wind_speed_of_fully_developed_sea(h13), h["beam"],
-                               self.method.allowances.wind_coefficient)
+        allow = self.method.allowances
+        wind = wind_resistance_at_angle(speed, wind[0], wind[1], h["beam"],
+                                        allow.wind_coefficient, allow.wind_ship_type,
+                                        h["lbp"] / h["beam"])
         lbp = h["lbp"]
         fn = table_froude_number(speed, lbp)
         value, slope = curves.at_with_slope(fn, slope=waves_slope)

@@ -55,6 +55,28 @@ class SeaCurves:
     motion: MotionCurves | None
 
     @classmethod
+    def of_sea_states(cls, table, hull: Hull, sea_states, motions: bool = True) -> SeaCurves:
+        """The curves of every hull in the sea states of ``sea_states`` (a route, or one sea
+        state as a dict of arrays): from the statistics table for head seas in the
+        one-parameter Pierson-Moskowitz spectrum of each H13 (the 1972 model), else from a
+        :class:`design.climate_statistics.ClimateStatistics` (scatter diagrams, headings)."""
+        h13, tp, heading = (np.atleast_1d(np.asarray(_field(sea_states, k), float))
+                            for k in ("h13_m", "tp_s", "heading_deg"))
+        if isinstance(table, SeakeepingTable):
+            if not (np.all(np.isnan(tp)) and np.all(heading == 180.0)):
+                from design.errors import UserError
+
+                raise UserError(
+                    f"the seakeeping table {table.name!r} holds head seas in the "
+                    "one-parameter Pierson-Moskowitz spectrum of each H13; a route with "
+                    "periods or headings needs the table of transfer functions")
+            return cls.interpolated(table, hull, h13[None, :], motions)
+        keys = ("added",) + (MOTION_KEYS if motions else ())
+        curves = table.froude_curve_set([TABLE_QUANTITIES[k] for k in keys], hull=hull,
+                                        h13_m=h13, tp_s=tp, heading_deg=heading)
+        return cls(curves[0], MotionCurves(*curves[1:]) if motions else None)
+
+    @classmethod
     def interpolated(cls, table: SeakeepingTable, hull: Hull, h13_m,
                      motions: bool = True) -> SeaCurves:
         """The curves of every hull of ``hull`` in every H13 of ``h13_m`` (shape (1, m)),
@@ -89,6 +111,10 @@ class SeaCurves:
             tol = 1e-9 * (nodes[-1] - nodes[0])
             flag |= (fn < nodes[0] - tol) | (fn > nodes[-1] + tol)
         return flag
+
+
+def _field(sea_states, name):
+    return sea_states[name] if isinstance(sea_states, dict) else getattr(sea_states, name)
 
 
 def margins_at(curves: MotionCurves, limits: MotionLimits, lbp, freeboard_station1,

@@ -20,8 +20,7 @@ import numpy as np
 
 from design import propeller as prop
 from design.engine import limit_revolutions
-from design.wind_loads import wind_speed_of_fully_developed_sea
-from design.resistance import fouling_resistance_slope, wind_resistance_slope
+from design.resistance import fouling_resistance_slope, wind_resistance_at_angle_slope
 from design.seaway import delivered_power_per_n3, speed_at_advance_ratio, thrust_loading
 from design.ship_model.hull_stage import HullStage, SpeedTable, compact
 from design.ship_model.settings import SPEED_BRACKET_MS
@@ -170,16 +169,15 @@ class AttainableSpeed:
             calm_parts = (s.calm_resistance(v, weights, rows),
                           SpeedTable.gather(s.calm, slope_weights), s.fouling(v, rows))
         calm, calm_slope, fouling = calm_parts
-        h13 = s.route.h13_m[jj]
-        wind, waves, waves_slope = s.sea_resistance(v, rows, curves, h13, waves_slope=True)
+        u, psi = s.wind_of(jj)
+        wind, waves, waves_slope = s.sea_resistance(v, rows, curves, (u, psi), waves_slope=True)
         r = calm + fouling + wind + waves
         loading = thrust_loading(r, v, wake, t, d, s.rho)
         # KT(J) - J^2 c(V(J)): the propeller curve against the loading parabola, far less
         # curved in J than KT/J^2 - c (Newton converges from farther away)
         f = kt - j * j * loading
-        u = wind_speed_of_fully_developed_sea(h13)
         r_slope = (calm_slope + fouling_resistance_slope(fouling, v)
-                   + wind_resistance_slope(wind, v, u) + waves_slope)
+                   + wind_resistance_at_angle_slope(wind, v, u, psi) + waves_slope)
         dv_dj = v * (1.0 / j + elasticity * prop._horner(p["db"], j) / kq)
         dc_dj = loading * (r_slope / r - 2.0 / v) * dv_dj
         df = prop._horner(p["da"], j) - 2.0 * j * loading - j * j * dc_dj
@@ -194,7 +192,7 @@ def advance_ratio_at(stage: HullStage, design: dict, speed, cells) -> np.ndarray
     hr = stage.h_of[i]
     weights = stage.speeds.weights(hr, speed)
     curves = stage.sea.added.take((hr, jj))
-    r = stage.resistance(speed, weights, hr, curves, stage.route.h13_m[jj])
+    r = stage.resistance(speed, weights, hr, curves, stage.wind_of(jj))
     wake, t = design["wake"][i], design["thrust_deduction"][i]
     c = thrust_loading(r, speed, wake, t, stage.diameter[hr], stage.rho)
     return prop.advance_ratio_for_loading(c, design["pitch_ratio"][i], stage.area_ratio,

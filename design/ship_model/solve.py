@@ -44,8 +44,7 @@ from design.ship_model.settings import SPEED_BRACKET_MS, Alternatives, Method
 from design.ship_model.speed_reduction import speed_with_motion_limits
 from design.ship_model.stages import limit_margins, operating_stage
 from design.units import DAY, KN, NAUTICAL_MILE, TONNE
-from design.voyage import fuel_per_distance, route_average_speed, time_weighted_speed
-from design.wind_loads import wind_speed_of_fully_developed_sea
+from design.voyage import averages, time_weighted_speed
 
 
 class ShipModel:
@@ -164,8 +163,8 @@ class ShipModel:
                  violated, floor_margin, brake, fuel, fuel_flag, detail) -> xr.Dataset:
         f = self.route.fraction
         hull_outside, extrapolated = self._extrapolated(v_power, v_motion)
-        avg_motion = route_average_speed(v_motion, f)
-        fuel_per_m = fuel_per_distance(v_motion, f, fuel)
+        avg_motion, fuel_per_m = averages(v_motion, fuel, self.route)
+        avg_power, _ = averages(v_power, None, self.route)
         per_sea_state = {
             "speed_resistance_only_kn": v_power / KN,
             "speed_with_motions_kn": v_motion / KN,
@@ -186,7 +185,7 @@ class ShipModel:
         motion_floor = np.where(np.isinf(motion_floor), np.nan, motion_floor)
         per_design = {
             "failed": failed, "failure": self._failure_reasons(design, failed),
-            "average_speed_resistance_only_kn": route_average_speed(v_power, f) / KN,
+            "average_speed_resistance_only_kn": avg_power / KN,
             "average_speed_with_motions_kn": avg_motion / KN,
             "time_weighted_speed_resistance_only_kn": time_weighted_speed(v_power, f) / KN,
             "time_weighted_speed_with_motions_kn": time_weighted_speed(v_motion, f) / KN,
@@ -258,20 +257,27 @@ class ShipModel:
         """The resistance components [N] of every design at speeds (n, m[, k])
         (:func:`design.seaway.resistance_in_seaway`, calm water evaluated exactly)."""
         ndim = np.ndim(speed)
-        h13 = np.reshape(self.route.h13_m, (1, -1) + (1,) * (ndim - 2))
+        wind, angle = self._wind(ndim)
         return resistance_in_seaway(speed, expand(self.hull, ndim), self.method.allowances,
-                                    wind_speed_of_fully_developed_sea(h13),
-                                    self._added_at(speed), self.method.traditional)
+                                    wind, self._added_at(speed), self.method.traditional,
+                                    angle)
+
+    def _wind(self, ndim):
+        """The true wind's speed and angle of every sea state, shaped (1, m, 1, ...)."""
+        shape = (1, -1) + (1,) * (ndim - 2)
+        return (np.reshape(self.route.wind_speed_ms, shape),
+                np.reshape(self.route.wind_angle_rad, shape))
 
     def operating_state(self, speed, j) -> dict:
         """:func:`design.ship_model.stages.operating_stage` of every design at speeds and
         advance ratios of shape (n, m[, k])."""
         ndim = np.ndim(speed)
         per = self._per_design(ndim)
-        h13 = np.reshape(self.route.h13_m, (1, -1) + (1,) * (ndim - 2))
+        wind, angle = self._wind(ndim)
         diameter = np.reshape(self.diameter, (-1,) + (1,) * (ndim - 1))
         return operating_stage(speed, j, hull=expand(self.hull, ndim), method=self.method,
-                               h13_m=h13, added_resistance_nd=self._added_at(speed),
+                               wind_speed_ms=wind, wind_angle_rad=angle,
+                               added_resistance_nd=self._added_at(speed),
                                diameter=diameter, **per)
 
     def operating_point(self, speed) -> dict:

@@ -22,7 +22,6 @@ from __future__ import annotations
 from design import backend as bk
 from design import propeller as prop
 from design.engine import engine_limit_margins
-from design.wind_loads import wind_speed_of_fully_developed_sea
 from design.hull import Hull
 from design.seaway import (hull_propulsion_factors, propeller_power, propulsive_efficiency,
                            resistance_in_seaway, revolutions, thrust_loading)
@@ -31,7 +30,8 @@ from design.ship_model.settings import Method
 
 
 def design_point_stage(v_d, j_d, pitch_ratio, *, hull: Hull, method: Method, diameter,
-                       service_power_w, h13_m, added_resistance_nd, reynolds=None) -> dict:
+                       service_power_w, wind_speed_ms, added_resistance_nd, reynolds=None,
+                       wind_angle_rad=0.0) -> dict:
     """The design point's relations at (V_d, J_d, P/D): w, t, eta_R and Rn at V_d, the
     loading c_d, ``thrust_balance`` = KT - c_d J_d^2 and ``power_balance`` = P_B -
     service power (both zero at the design point), n, eta0, eta_D.
@@ -41,9 +41,8 @@ def design_point_stage(v_d, j_d, pitch_ratio, *, hull: Hull, method: Method, dia
     p, allow = method.propulsion, method.allowances
     w, t, eta_r_hm = hull_propulsion_factors(v_d, hull, allow, diameter, p.area_ratio)
     eta_r = p.eta_r(eta_r_hm)
-    wind = wind_speed_of_fully_developed_sea(h13_m)
-    resistance = resistance_in_seaway(v_d, hull, allow, wind, added_resistance_nd,
-                                      method.traditional)["total"]
+    resistance = resistance_in_seaway(v_d, hull, allow, wind_speed_ms, added_resistance_nd,
+                                      method.traditional, wind_angle_rad)["total"]
     c_d = thrust_loading(resistance, v_d, w, t, diameter, hull.rho)
     n_d = revolutions(j_d, v_d, w, diameter)
     rn = reynolds
@@ -62,14 +61,16 @@ def design_point_stage(v_d, j_d, pitch_ratio, *, hull: Hull, method: Method, dia
             "propulsive_efficiency": propulsive_efficiency(eta0, w, t, eta_r)}
 
 
-def operating_stage(v, j, *, hull: Hull, method: Method, h13_m, added_resistance_nd,
-                    wake, thrust_deduction, eta_r, reynolds, pitch_ratio, diameter) -> dict:
+def operating_stage(v, j, *, hull: Hull, method: Method, wind_speed_ms, added_resistance_nd,
+                    wake, thrust_deduction, eta_r, reynolds, pitch_ratio, diameter,
+                    wind_angle_rad=0.0) -> dict:
     """The fixed propeller in a sea state at (V, J): resistance components [N] (``total``
     their sum), ``thrust_balance`` = KT - c J^2 (zero where (V, J) is an operating point),
-    KT, KQ, n [1/s], brake power [W], eta0 and eta_D."""
+    KT, KQ, n [1/s], brake power [W], eta0 and eta_D.  The true wind: ``wind_speed_ms``
+    from ``wind_angle_rad`` (0 ahead)."""
     p, allow = method.propulsion, method.allowances
-    wind = wind_speed_of_fully_developed_sea(h13_m)
-    parts = resistance_in_seaway(v, hull, allow, wind, added_resistance_nd, method.traditional)
+    parts = resistance_in_seaway(v, hull, allow, wind_speed_ms, added_resistance_nd,
+                                 method.traditional, wind_angle_rad)
     c = thrust_loading(parts["total"], v, wake, thrust_deduction, diameter, hull.rho)
     kt = prop.thrust_coefficient(j, pitch_ratio, p.area_ratio, p.blades, reynolds)
     kq = prop.torque_coefficient(j, pitch_ratio, p.area_ratio, p.blades, reynolds)

@@ -1,0 +1,239 @@
+"""A route as designers describe it: legs, each with a wave climate and headings (issue 12).
+
+A :class:`ClimateRoute` is a set of :class:`Leg` s.  Each leg has its length, its share of
+the ship's time at sea and a wave climate (:class:`design.climate.Climate`: a scatter
+diagram of Hs by Tz or Tp, optionally by season, and the distribution of the wave heading
+relative to the ship's course).  The ship model meets it as a flat list of sea states
+(conditions), each a leg's (Hs, Tp) cell at one heading, with:
+
+- ``fraction``: the share of the ship's time at sea in the condition (leg share x cell
+  frequency x heading probability).  A climate's frequencies are shares of *time* (wave
+  observations in time), so the route average is the time-weighted mean of the speeds made
+  good, ``averaging = "time"`` (:mod:`design.voyage`); the 1972 H13 histogram is a share of
+  the *distance* (:class:`design.environment.Route`, ``averaging = "distance"``).
+- ``tp_s``: the peak period of the study's spectrum (Tz converted with the spectrum's own
+  ratio, :meth:`design.spectra.WaveSpectrum.peak_period`);
+- ``heading_deg`` in 0 ... 180 (180 head seas; port and starboard merged: the vertical-plane
+  responses of a ship symmetric about its centre plane are the same);
+- the true wind: its speed from the stated wind-wave relation (or the climate file) and its
+  direction with the waves (:func:`design.wind_loads.wind_angle_of_wave_heading`);
+- ``course_factor``: the speed made good along the route per unit speed through the water
+  (1, or cos of the course change of :class:`HeavyWeatherPolicy`).
+
+Operator behaviour (:class:`HeavyWeatherPolicy`, issue 12 item 7): above a given Hs the
+master takes seas from within ``angle_deg`` of the bow at ``angle_deg`` off the bow instead
+(the paper's 30 - 35 deg); the course change delta costs distance, the speed made good being
+V cos(delta) (tacking both sides of the course).
+
+Climate reduction for sweeps (issue 12 item 8): :meth:`ClimateRoute.reduced` (see there).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from design.climate import Climate, HeadingDistribution
+from design.errors import UserError
+from design.spectra import WaveSpectrum
+from design.wind_loads import wind_angle_of_wave_heading, wind_speed_of_sea_state
+
+__all__ = ["Leg", "HeavyWeatherPolicy", "ClimateRoute"]
+
+# The wind of a sea state: the 1972 relation (a fully developed sea, wind at 19.5 m), the
+# height the 1972 wind-resistance coefficient belongs to (design.resistance.wind_resistance).
+DEFAULT_WIND_RELATION = "pierson_moskowitz_1964_19.5m"
+
+
+@dataclass(frozen=True)
+class Leg:
+    """One leg: its name, length [m], share of the time at sea (None: by length), climate,
+    season (None: all year), and whether its headings are those of the climate mirrored
+    (the return leg of a climate whose headings are given for the outbound course)."""
+
+    name: str
+    distance_m: float
+    climate: Climate
+    time_share: float | None = None
+    season: str | None = None
+    reversed_headings: bool = False
+
+    def __post_init__(self):
+        if not self.distance_m > 0:
+            raise UserError(f"leg {self.name!r}: distance must be positive")
+        if self.time_share is not None and not self.time_share > 0:
+            raise UserError(f"leg {self.name!r}: time share must be positive")
+
+    def headings(self) -> HeadingDistribution:
+        """The leg's headings folded into 0 ... 180 deg."""
+        h = self.climate.headings
+        if self.reversed_headings:  # course reversed: mu -> mu + 180
+            h = HeadingDistribution((h.heading_deg + 180.0) % 360.0, h.probability)
+        return h.folded()
+
+
+@dataclass(frozen=True)
+class HeavyWeatherPolicy:
+    """Above ``hs_above_m`` the seas within ``angle_deg`` of the bow are taken at
+    ``angle_deg`` off the bow (a course change of at most ``angle_deg``)."""
+
+    hs_above_m: float
+    angle_deg: float
+
+    def __post_init__(self):
+        if not self.hs_above_m >= 0:
+            raise UserError("heavy-weather policy: hs_above_m must not be negative")
+        if not 0.0 < self.angle_deg < 90.0:
+            raise UserError("heavy-weather policy: angle_deg must lie between 0 and 90 deg")
+
+    def apply(self, hs_m, heading_deg):
+        """(heading [deg], course factor) of sea states (Hs, heading folded 0 ... 180)."""
+        off_bow = 180.0 - heading_deg
+        turn = (hs_m > self.hs_above_m) & (off_bow < self.angle_deg)
+        change = np.where(turn, self.angle_deg - off_bow, 0.0)
+        return np.where(turn, 180.0 - self.angle_deg, heading_deg), np.cos(np.radians(change))
+
+
+@dataclass(frozen=True)
+class ClimateRoute:
+    """A route of legs with wave climates, flattened into the ship model's sea states."""
+
+    name: str
+    legs: tuple[Leg, ...]
+    spectrum: WaveSpectrum = field(default_factory=WaveSpectrum)
+    spreading_s: float | None = None  # cos^2s spreading about each heading; None long-crested
+    policy: HeavyWeatherPolicy | None = None
+    wind_relation: str = DEFAULT_WIND_RELATION
+    description: str = ""
+    reduction: str = ""  # how the sea states were reduced ("" : the full climate)
+    averaging = "time"
+
+    def __post_init__(self):
+        if not self.legs:
+            raise UserError(f"route {self.name!r}: give at least one leg")
+        names = [leg.name for leg in self.legs]
+        if len(set(names)) != len(names):
+            raise UserError(f"route {self.name!r}: leg names must differ")
+        object.__setattr__(self, "legs", tuple(self.legs))
+        object.__setattr__(self, "_states", self._flatten())
+
+    # ---------------------------------------------------------------- the sea states
+    def _flatten(self) -> dict:
+        length = np.array([leg.distance_m for leg in self.legs])
+        given = [leg.time_share for leg in self.legs]
+        if all(s is None for s in given):
+            share = length / length.sum()
+        elif any(s is None for s in given):
+            raise UserError(f"route {self.name!r}: give time_share for every leg or none")
+        else:
+            share = np.array(given) / np.sum(given)
+        parts = []
+        for k, leg in enumerate(self.legs):
+            states = leg.climate.sea_states(self.spectrum, leg.season, self.wind_relation)
+            headings = leg.headings()
+            nh = headings.heading_deg.size
+            cell = np.repeat(np.arange(states.hs_m.size), nh)
+            heading = np.tile(headings.heading_deg, states.hs_m.size)
+            probability = (states.probability[:, None] * headings.probability[None, :]).ravel()
+            hs = states.hs_m[cell]
+            factor = np.ones(hs.size)
+            if self.policy is not None:
+                heading, factor = self.policy.apply(hs, heading)
+            parts.append({
+                "h13_m": hs, "tp_s": states.tp_s[cell], "heading_deg": heading,
+                "wind_speed_ms": states.wind_speed_ms[cell], "course_factor": factor,
+                "fraction": share[k] * probability, "leg": np.full(hs.size, k)})
+        out = {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
+        keep = out["fraction"] > 0
+        return {key: v[keep] for key, v in out.items()}
+
+    h13_m = property(lambda self: self._states["h13_m"])
+    tp_s = property(lambda self: self._states["tp_s"])
+    heading_deg = property(lambda self: self._states["heading_deg"])
+    wind_speed_ms = property(lambda self: self._states["wind_speed_ms"])
+    course_factor = property(lambda self: self._states["course_factor"])
+    fraction = property(lambda self: self._states["fraction"])
+
+    @property
+    def wind_angle_rad(self):
+        """True wind direction (from, 0 ahead): with the waves."""
+        return wind_angle_of_wave_heading(np.radians(self.heading_deg))
+
+    @property
+    def leg_index(self) -> np.ndarray:
+        return self._states["leg"]
+
+    @property
+    def leg_names(self) -> tuple[str, ...]:
+        return tuple(leg.name for leg in self.legs)
+
+    @property
+    def leg(self) -> np.ndarray:
+        """The leg name of each sea state."""
+        return np.array(self.leg_names, dtype=object)[self.leg_index]
+
+    @property
+    def distance_m(self) -> float:
+        """Half the length of all legs: one way of a round trip (the economics double it)."""
+        return 0.5 * sum(leg.distance_m for leg in self.legs)
+
+    # ---------------------------------------------------------------- the design sea state
+    @property
+    def most_frequent_h13_m(self) -> float:
+        """Hs of the most frequent (Hs, period) cell of the route (all legs, all headings)."""
+        return float(self._design_cell(None)[0])
+
+    def design_sea_state(self, h13_m: float | None = None) -> dict:
+        """The propeller's design sea state: the most frequent (Hs, Tp) cell (or, with
+        ``h13_m``, the most frequent period of the Hs class nearest it) met in head seas
+        with the wind ahead (the 1972 rule, METHOD 1.4)."""
+        hs, tp, wind = self._design_cell(h13_m)
+        return {"h13_m": hs, "tp_s": tp, "heading_deg": 180.0, "wind_speed_ms": wind,
+                "wind_angle_rad": 0.0}
+
+    def _design_cell(self, h13_m):
+        s = self._states
+        key = np.round(np.stack([s["h13_m"], s["tp_s"]], axis=1), 9)
+        cells, index = np.unique(key, axis=0, return_inverse=True)
+        weight = np.bincount(index.ravel(), weights=s["fraction"])
+        if h13_m is not None:
+            nearest = cells[np.argmin(np.abs(cells[:, 0] - h13_m)), 0]
+            weight = np.where(cells[:, 0] == nearest, weight, -1.0)
+        best = int(np.argmax(weight))
+        first = int(np.flatnonzero(index.ravel() == best)[0])
+        hs = float(s["h13_m"][first]) if h13_m is None else float(h13_m)
+        wind = float(s["wind_speed_ms"][first]) if h13_m is None else float(
+            wind_speed_of_sea_state(h13_m, self.wind_relation))
+        return hs, float(s["tp_s"][first]), wind
+
+    # ---------------------------------------------------------------- reduction
+    def reduced(self) -> "ClimateRoute":
+        """The route with each leg's scatter diagram collapsed along the period axis.
+
+        Method: every (leg, Hs class, heading) keeps one sea state, at the Hs class and the
+        frequency-weighted mean period of its row (Tz or Tp as the climate gives it), with
+        the row's whole frequency.  The speed loss depends on Hs far more than on the period
+        within a row, and headings are kept whole (they decide between head and following
+        seas); the IACS North Atlantic's 197 cells x 7 headings become 17 x 7.  The error
+        this makes on route-averaged speeds is measured against the full climate
+        (``seadesign sweep`` reports it for the best design; tests/test_climate_route.py)."""
+        legs = []
+        for leg in self.legs:
+            c = leg.climate
+            if c.period_s is None:
+                legs.append(leg)
+                continue
+            frequency = c.frequency  # (P, H, T)
+            row = frequency.sum(axis=-1)
+            mean = np.divide((frequency * c.period_s).sum(axis=-1), row,
+                             out=np.full(row.shape, np.nan), where=row > 0)
+            # one period class per Hs row: a diagonal table on the union of the rows' means
+            periods = np.unique(mean[np.isfinite(mean)])
+            table = np.zeros(frequency.shape[:2] + (periods.size,))
+            p, h = np.nonzero(row > 0)
+            table[p, h, np.searchsorted(periods, mean[p, h])] = row[p, h]
+            legs.append(replace(leg, climate=replace(c, period_s=periods, frequency=table)))
+        return replace(self, legs=tuple(legs),
+                       reduction="scatter diagram collapsed to the mean period of each Hs "
+                                 "class (every heading kept)")

@@ -1,0 +1,201 @@
+"""The seakeeping statistics of a climate route's sea states, from the transfer table.
+
+The ship model reads, for each hull and sea state, the table quantities of
+:data:`design.ship_model.sea_curves.TABLE_QUANTITIES` against Froude number
+(:class:`design.seakeeping_table.FroudeCurves`).  For the 1972 head-sea histogram they come
+from the statistics table; for a route of scatter diagrams and headings
+(:mod:`design.climate_route`) :class:`ClimateStatistics` computes them from the table of
+transfer functions (:class:`design.transfer_table.TransferTable`) in the study's spectrum
+(two-parameter PM or JONSWAP, long-crested or cos^2s spread), every heading and period.
+
+How, and why it is exact where it can be:
+
+- the variances (the squared RMS values) and the mean added resistance are linear in the
+  squared transfer functions, and the transfer table interpolates those multilinearly in
+  L/B, B/T and CB: the statistics of a hull are therefore exactly the multilinear
+  interpolation of the statistics *at the table's hull nodes*, which are what is computed
+  (variances interpolated, then the square root taken);
+- the sea's spectrum in the table's non-dimensional variables depends on LBP (Hs / LBP,
+  Tp sqrt(g / LBP)); the statistics are computed at lengths on a geometric lattice
+  LBP = :data:`LBP_LATTICE_RATIO` ^ k m and interpolated linearly in log LBP between the two
+  bracketing lengths (the lattice does not depend on the batch, so a sweep's chunks share
+  every node they compute: the nodes are cached);
+- the Froude axis is the transfer table's, kept whole (a curve per hull and sea state).
+
+So a batch costs, once per study and process, the statistics of its hull nodes at a few
+lengths in every sea state of the route; the designs then interpolate, as the statistics
+table's do.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from design.errors import OutOfRangeError
+from design.seakeeping_table import FroudeCurves, axis_weights
+from design.spectra import WaveSpectrum
+from design.transfer_table import AXES as TRANSFER_AXES
+from design.transfer_table import TransferTable
+
+__all__ = ["ClimateStatistics", "LBP_LATTICE_RATIO"]
+
+HULL_AXES = TRANSFER_AXES[:3]
+# LBP lattice: 2 % apart.  Between two lattice lengths the statistics of the IACS sea
+# states (JONSWAP, all headings, Series 60 CB 0.65 at Fn 0.1 - 0.25) depart from the exact
+# ones by at most 0.05 % (tests/test_climate_statistics.py measures it).
+LBP_LATTICE_RATIO = 1.02
+# work per batch of node evaluations: hull nodes x Froude x headings x sea states x the
+# integration frequencies (about 8 bytes each per temporary array)
+_BLOCK_ELEMENTS = 6_000_000
+
+
+class ClimateStatistics:
+    """The table quantities of hulls in the sea states (Hs, Tp, heading) of a climate route,
+    computed from ``transfer`` in ``spectrum`` (see module docstring)."""
+
+    def __init__(self, transfer: TransferTable, spectrum: WaveSpectrum = WaveSpectrum(),
+                 spreading_s: float | None = None, name: str = ""):
+        self.transfer, self.spectrum, self.spreading_s = transfer, spectrum, spreading_s
+        spread = "" if spreading_s is None else f", cos^{2 * spreading_s:g} spreading"
+        label = spectrum.kind + (f" gamma {spectrum.gamma:g}" if spectrum.kind == "jonswap"
+                                 else "")
+        self.name = name or f"{transfer.name} ({label}{spread})"
+        froude = transfer.axes["froude"]
+        # the Froude nodes where the added resistance is defined everywhere (an added
+        # resistance by a method of limited range leaves the others empty)
+        added = transfer.values[..., transfer.column_index(
+            "added_resistance_1e3_over_rho_g_lbp3")]
+        keep = np.isfinite(added).any(axis=(0, 1, 2, 4, 5))
+        self.froude_index = np.flatnonzero(keep)
+        self.froude = froude[self.froude_index]
+        self._nodes: dict = {}  # (sea key, hull node, lattice k) -> {quantity: array}
+
+    # ------------------------------------------------------------------ ranges
+    def common_range(self, axis: str, quantities=None) -> tuple[float, float]:
+        """The range of an axis of the table (``froude``, ``lb``, ``bt``, ``cb``)."""
+        values = self.froude if axis == "froude" else self.transfer.axes[axis]
+        return float(values[0]), float(values[-1])
+
+    # ------------------------------------------------------------------ curves
+    def froude_curve_set(self, requests, *, hull, h13_m, tp_s, heading_deg,
+                         extrapolate=True) -> list[FroudeCurves]:
+        """FroudeCurves of (quantity, station) ``requests`` (station None: every station of
+        the quantity) for every hull of ``hull`` (H,) in every sea state (K,): values
+        (H, K, n_froude[, station]); hulls beyond the table's L/B, B/T, CB flagged."""
+        h13, tp, heading = (np.asarray(a, float) for a in (h13_m, tp_s, heading_deg))
+        seas, sea_of = _distinct(np.stack([h13, tp], axis=1))
+        headings, heading_of = _distinct(heading[:, None])
+        key = (seas.tobytes(), headings.tobytes())
+        weights, corners, outside = self._hull_corners(hull, extrapolate)  # (H, C), (H, C, 3)
+        lattice, lattice_frac = _lattice(hull.lbp)                          # (H, 2), (H,)
+        # every (corner node, lattice length) of every hull: (H, C, 2) ids of distinct nodes
+        pairs = np.concatenate([np.broadcast_to(corners[:, :, None, :], corners.shape[:2]
+                                                + (2, 3)),
+                                np.broadcast_to(lattice[:, None, :, None],
+                                                corners.shape[:2] + (2, 1))], axis=-1)
+        nodes, ids = np.unique(pairs.reshape(-1, 4), axis=0, return_inverse=True)
+        ids = ids.reshape(pairs.shape[:3])
+        nodes = [(tuple(int(i) for i in n[:3]), int(n[3])) for n in nodes]
+        self._compute(key, [n for n in nodes if (key, *n) not in self._nodes],
+                      seas, headings[:, 0])
+        w = weights[:, :, None] * np.stack([1.0 - lattice_frac, lattice_frac], axis=-1)[:, None]
+        out = []
+        for quantity, station in requests:
+            bank = np.stack([self._nodes[(key, *n)][quantity] for n in nodes])
+            if station is not None:
+                bank = bank[..., self.transfer_stations(quantity).index(station)]
+            values = 0.0                                           # (H, F, M, S[, st])
+            for c in range(ids.shape[1]):
+                for side in range(2):
+                    term = w[:, c, side].reshape((-1,) + (1,) * (bank.ndim - 1))
+                    values = values + term * bank[ids[:, c, side]]
+            # the sea states' (heading, sea) pairs: (H, F, K[, st]) -> (H, K, F[, st])
+            values = np.moveaxis(values[:, :, heading_of, sea_of], 2, 1)
+            if quantity != _ADDED:
+                values = np.sqrt(np.maximum(values, 0.0))          # variance -> RMS
+            flag = np.broadcast_to(outside[:, None], values.shape[:2])
+            out.append(FroudeCurves(quantity, self.name, self.froude,
+                                    np.ascontiguousarray(values), flag, extrapolate))
+        return out
+
+    def transfer_stations(self, quantity) -> list:
+        return [s for q, s in self.transfer.columns if q == quantity]
+
+    def _hull_corners(self, hull, extrapolate):
+        """Per hull (H,): the multilinear weights (H, C) and node indices (H, C, 3) of its
+        cell's corners on the transfer table's hull axes, and where it lies beyond them."""
+        per_axis, outside = [], np.zeros(np.shape(hull.lb), bool)
+        for axis in HULL_AXES:
+            nodes = self.transfer.axes[axis]
+            q = np.asarray(getattr(hull, axis), float)
+            w = axis_weights(nodes, q)
+            if w.beyond.any() and not extrapolate:
+                bad = q[w.beyond]
+                raise OutOfRangeError(
+                    f"{axis} = {bad.min():.4g} ... {bad.max():.4g} lies outside the transfer "
+                    f"table {self.transfer.name!r} ({axis} {nodes[0]:.4g} ... "
+                    f"{nodes[-1]:.4g}); allow flagged extrapolation to go on")
+            outside |= w.beyond
+            per_axis.append(w)
+        weights, corners = [], []
+        for corner in range(8):
+            w_total, index = np.ones(outside.shape), []
+            for k, w in enumerate(per_axis):
+                upper = (corner >> k) & 1
+                if w.single and upper:
+                    break
+                index.append(w.index + (0 if w.single else upper))
+                if not w.single:
+                    w_total = w_total * (w.frac if upper else 1.0 - w.frac)
+            else:
+                weights.append(w_total)
+                corners.append(np.stack(index, axis=-1))
+        return np.stack(weights, axis=1), np.stack(corners, axis=1), outside
+
+    def _compute(self, key, missing, seas, headings):
+        """The statistics at the missing (hull node, lattice length) pairs, in blocks."""
+        if not missing:
+            return
+        t = self.transfer
+        per_node = t.axes["froude"].size * headings.size * seas.shape[0] \
+            * t.integration_omega.size
+        block = max(1, _BLOCK_ELEMENTS // per_node)
+        for start in range(0, len(missing), block):
+            part = missing[start:start + block]
+            index = np.array([c for c, _ in part])                 # (N, 3)
+            lbp = LBP_LATTICE_RATIO ** np.array([k for _, k in part], float)
+            add = (slice(None), None, None)
+            stats = t.statistics(
+                lb=t.axes["lb"][index[:, 0]][add], bt=t.axes["bt"][index[:, 1]][add],
+                cb=t.axes["cb"][index[:, 2]][add],
+                froude=t.axes["froude"][self.froude_index][None, :, None],
+                heading_deg=headings[None, None, :], lbp_m=lbp[add],
+                hs_m=seas[:, 0], tp_s=seas[:, 1], spectrum=self.spectrum,
+                spreading_s=self.spreading_s)
+            for n, node in enumerate(part):
+                entry = {}
+                for quantity, v in stats.values.items():
+                    v = v[n]                                       # (F, M, S[, st])
+                    entry[quantity] = v if quantity == _ADDED else v * v
+                    if not np.all(np.isfinite(entry[quantity])):
+                        raise OutOfRangeError(
+                            f"{quantity}: the transfer table {t.name!r} has no values at "
+                            f"L/B {t.axes['lb'][node[0][0]]:g}, B/T {t.axes['bt'][node[0][1]]:g}, "
+                            f"CB {t.axes['cb'][node[0][2]]:g} (outside the method's range)")
+                self._nodes[key, node[0], node[1]] = entry
+
+
+_ADDED = "added_resistance_1e3_over_rho_g_lbp3"
+
+
+def _lattice(lbp):
+    """The lattice indices (H, 2) bracketing each LBP and the position between them."""
+    u = np.log(np.asarray(lbp, float)) / np.log(LBP_LATTICE_RATIO)
+    k = np.floor(u)
+    return np.stack([k, k + 1], axis=-1).astype(int), u - k
+
+
+def _distinct(rows):
+    """(distinct rows, index of each row's distinct row)."""
+    values, inverse = np.unique(np.round(rows, 9), axis=0, return_inverse=True)
+    return values, inverse.ravel()
