@@ -408,7 +408,14 @@ def mean_in_irregular_sea(raw_over_zeta2, omega, spectral_density):
     if bk.is_casadi(raw_over_zeta2, s):
         import casadi as ca
         return 2 * ca.sum1(raw_over_zeta2 * s * ca.DM(w))
-    return 2 * np.sum(np.asarray(raw_over_zeta2) * s * w, axis=-1)
+    # one contraction over omega, the leading axes broadcast (many sea states against many
+    # ships or speeds without forming their product)
+    raw, s = np.asarray(raw_over_zeta2) * w, np.asarray(s)
+    if raw.ndim >= 2 and s.ndim >= 2 and raw.shape[-2] == 1:  # (..., 1, G) by (..., K, G)
+        from design.response_statistics import frequency_contraction
+
+        return 2 * frequency_contraction(raw, s)
+    return 2 * np.einsum("...g,...g->...", raw, s, optimize=True)
 
 
 def pierson_moskowitz_sea(h13_m):

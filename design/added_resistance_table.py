@@ -169,3 +169,91 @@ def _reflection_nodes(lb, bt, cb, froude, h13_over_lbp) -> np.ndarray:
     out = out * 1e3 / (RHO_SEA_WATER * G * lbp**3)
     out.flags.writeable = False  # shared by the cache
     return out
+
+
+def transfer_with_added_resistance(transfer, method: str, box: dict | None = None):
+    """The table of transfer functions (:class:`design.transfer_table.TransferTable`) with
+    its added-resistance column by ``method``, as :func:`with_added_resistance` does for
+    the statistics table: "table" as it is (Gerritsma & Beukelman on our strip theory at
+    every heading); "snnm" Liu & Papanikolaou's regular-wave resistance at every heading
+    (:func:`design.added_resistance.snnm_regular`), empty beyond its range; and
+    "table_with_reflection" the table's plus the waterline reflection at every heading.
+    Only the hull nodes that cover ``box`` are computed (the others are left empty)."""
+    if method == "table":
+        return transfer
+    if method not in METHODS:
+        from design.errors import UserError
+
+        raise UserError(f"unknown added-resistance method {method!r}; choose one of "
+                        f"{', '.join(METHODS)}")
+    axes = transfer.axes
+    hull = {a: _covering(axes[a], (box or {}).get(a)) for a in ("lb", "bt", "cb")}
+    index = np.ix_(*(np.flatnonzero(hull[a]) for a in ("lb", "bt", "cb")))
+    column = transfer.column_index(ADDED)
+    per_wave = _transfer_nodes(method, *(tuple(axes[a][hull[a]]) for a in ("lb", "bt", "cb")),
+                               tuple(axes["froude"]), tuple(axes["heading_deg"]),
+                               tuple(transfer.omega))
+    if method == "table_with_reflection":
+        per_wave = per_wave + transfer.values[index][..., column]
+    values = np.array(transfer.values)
+    values[..., column] = np.nan
+    block = values[index]
+    block[..., column] = per_wave
+    values[index] = block
+    label = {"snnm": "SNNM", "table_with_reflection": "table + reflection"}[method]
+    out = type(transfer)(values, axes=axes, omega=transfer.omega,
+                         integration_omega=transfer.integration_omega,
+                         columns=transfer.columns, lwl_over_lbp=transfer.lwl_over_lbp,
+                         relative_velocity_cutoff=transfer.relative_velocity_cutoff,
+                         zero_encounter_band=transfer.zero_encounter_band,
+                         lewis_clipped_stations=transfer.lewis_clipped_stations,
+                         provenance={**transfer.provenance, "added_resistance": label},
+                         name=f"{transfer.name} (added resistance: {label})")
+    return out
+
+
+@functools.lru_cache(maxsize=8)
+def _transfer_nodes(method, lb, bt, cb, froude, heading_deg, omega_nondim) -> np.ndarray:
+    """R_aw 1e3 / (rho g LBP zeta_a^2) in regular waves on the nodes (lb, bt, cb, Fn,
+    heading, omega sqrt(LBP / g)): SNNM (NaN outside its range), or the waterline
+    reflection alone (the table's own is added by the caller)."""
+    lb, bt, cb, froude, heading, om = (np.asarray(a, float) for a in
+                                       (lb, bt, cb, froude, heading_deg, omega_nondim))
+    lbp = REFERENCE_LBP_M
+    omega = om * np.sqrt(G / lbp)
+    speed = table_froude_speed(froude, lbp)
+    scale = 1e3 / (RHO_SEA_WATER * G * lbp)
+    if method == "snnm":
+        lb_, bt_, cb_, fn_, mu_ = np.meshgrid(lb, bt, cb, froude, heading, indexing="ij")
+        beam = lbp / lb_
+        draft = beam / bt_
+        v = table_froude_speed(fn_, lbp)
+        lengths = np.array([entrance_and_run_over_lbp(c) for c in cb])  # (n_cb, 2)
+        shape = (1, 1, -1, 1, 1)
+        entrance = np.broadcast_to(lengths[:, 0].reshape(shape) * lbp, cb_.shape)
+        run = np.broadcast_to(lengths[:, 1].reshape(shape) * lbp, cb_.shape)
+        with np.errstate(all="ignore"):
+            raw = ar.snnm_regular(omega, mu_[..., None], *(x[..., None] for x in (
+                v, np.full(cb_.shape, lbp), beam, draft, cb_, entrance, run)),
+                kyy_over_lpp=KYY_OVER_LBP)
+        outside = ar.out_of_range("snnm", lpp_over_beam=lb_, beam_over_draft=bt_, cb=cb_,
+                                  froude=v / np.sqrt(G * lbp))
+        outside = np.logical_or.reduce(list(outside.values()))[..., None]
+        out = np.where(outside, np.nan, raw * scale)
+    else:
+        x_over_lbp = np.linspace(0.0, 1.0, 201)  # 0 = FP
+        out = np.empty((lb.size, bt.size, cb.size, froude.size, heading.size, om.size))
+        for k, c in enumerate(cb):
+            shape = series60.sections(float(c), 1.0, 1.0, 1.0, x=x_over_lbp).beam[::-1]
+            for i, ratio in enumerate(lb):
+                beam = lbp / ratio
+                for j, b_over_t in enumerate(bt):
+                    out[i, j, k] = ar.reflection_on_waterline(
+                        omega[None, None, :], heading[None, :, None], speed[:, None, None],
+                        (1.0 - x_over_lbp[::-1]) * lbp, 0.5 * beam * shape,
+                        beam / b_over_t) * scale
+        beyond = ar.out_of_range("faltinsen_reflection",
+                                 froude=speed / np.sqrt(G * lbp))["froude"]
+        out[:, :, :, beyond] = np.nan
+    out.flags.writeable = False  # shared by the cache
+    return out

@@ -61,7 +61,7 @@ from design.toml_file import read_toml
 from design.wind_loads import wind_speed_of_sea_state
 
 __all__ = ["ClimateWarning", "HeadingDistribution", "SeaStates", "Climate", "read_climate",
-           "iacs_north_atlantic"]
+           "iacs_north_atlantic", "headings_from_table", "BUILTIN_CLIMATES"]
 
 # Relative tolerance of a sum against its stated total before it is normalised with a warning.
 SUM_TOLERANCE = 1e-6
@@ -204,7 +204,8 @@ class HeadingDistribution:
         return HeadingDistribution(heading, np.bincount(index, weights=self.probability))
 
 
-def _headings(entry, where):
+def headings_from_table(entry, where) -> HeadingDistribution:
+    """A ``[headings]`` table of a climate file (or of a study's route leg), checked."""
     if entry is None:
         return HeadingDistribution.all_headings()
     where = f"{where}, [headings]"
@@ -370,7 +371,7 @@ def read_climate(path) -> Climate:
     return Climate.from_tables(
         data.get("name", path.stem), seasons, hs_m=data.get("hs_m"),
         period_s=data.get(axes[0]) if axes else None, period_kind=period_kind,
-        total=data.get("total", 1.0), headings=_headings(data.get("headings"), where),
+        total=data.get("total", 1.0), headings=headings_from_table(data.get("headings"), where),
         season_shares=shares, wind_speed_ms=data.get("wind_speed_ms"),
         source=data.get("source", ""), where=where)
 
@@ -398,3 +399,7 @@ def iacs_north_atlantic() -> Climate:
         "iacs_rec34_north_atlantic", {None: cells}, hs_m=hs, period_s=tz,
         period_kind="tz", total=IACS_TOTAL, source="IACS Recommendation No. 34 Rev. 1, Table 1",
         where=f"design/data/{IACS_FILE}")
+
+
+# climates known by name in study files
+BUILTIN_CLIMATES = {"iacs_north_atlantic": iacs_north_atlantic}

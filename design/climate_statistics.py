@@ -30,6 +30,7 @@ table's do.
 from __future__ import annotations
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from design.errors import OutOfRangeError
 from design.seakeeping_table import FroudeCurves, axis_weights
@@ -44,9 +45,8 @@ HULL_AXES = TRANSFER_AXES[:3]
 # states (JONSWAP, all headings, Series 60 CB 0.65 at Fn 0.1 - 0.25) depart from the exact
 # ones by at most 0.05 % (tests/test_climate_statistics.py measures it).
 LBP_LATTICE_RATIO = 1.02
-# work per batch of node evaluations: hull nodes x Froude x headings x sea states x the
-# integration frequencies (about 8 bytes each per temporary array)
-_BLOCK_ELEMENTS = 6_000_000
+# array elements per batch of node evaluations (see ClimateStatistics._compute)
+_BLOCK_ELEMENTS = 40_000_000
 
 
 class ClimateStatistics:
@@ -96,8 +96,10 @@ class ClimateStatistics:
         nodes, ids = np.unique(pairs.reshape(-1, 4), axis=0, return_inverse=True)
         ids = ids.reshape(pairs.shape[:3])
         nodes = [(tuple(int(i) for i in n[:3]), int(n[3])) for n in nodes]
+        quantities = tuple(sorted({q for q, _ in requests}))
+        key = key + (quantities,)
         self._compute(key, [n for n in nodes if (key, *n) not in self._nodes],
-                      seas, headings[:, 0])
+                      seas, headings[:, 0], quantities)
         w = weights[:, :, None] * np.stack([1.0 - lattice_frac, lattice_frac], axis=-1)[:, None]
         out = []
         for quantity, station in requests:
@@ -136,7 +138,7 @@ class ClimateStatistics:
                     f"table {self.transfer.name!r} ({axis} {nodes[0]:.4g} ... "
                     f"{nodes[-1]:.4g}); allow flagged extrapolation to go on")
             outside |= w.beyond
-            per_axis.append(w)
+            per_axis.append(_snapped(w))
         weights, corners = [], []
         for corner in range(8):
             w_total, index = np.ones(outside.shape), []
@@ -144,7 +146,10 @@ class ClimateStatistics:
                 upper = (corner >> k) & 1
                 if w.single and upper:
                     break
-                index.append(w.index + (0 if w.single else upper))
+                # a side of zero weight (a snapped position) takes the other's node
+                side = 0 if w.single else np.where(w.frac == 0.0, 0,
+                                                   np.where(w.frac == 1.0, 1, upper))
+                index.append(w.index + side)
                 if not w.single:
                     w_total = w_total * (w.frac if upper else 1.0 - w.frac)
             else:
@@ -152,13 +157,22 @@ class ClimateStatistics:
                 corners.append(np.stack(index, axis=-1))
         return np.stack(weights, axis=1), np.stack(corners, axis=1), outside
 
-    def _compute(self, key, missing, seas, headings):
+    def _compute(self, key, missing, seas, headings, quantities):
         """The statistics at the missing (hull node, lattice length) pairs, in blocks."""
         if not missing:
             return
+        # the contractions are many small matrix products, for which BLAS threads cost more
+        # than they give (5x slower with two threads on a busy 2-core machine)
+        with threadpool_limits(limits=1, user_api="blas"):
+            self._compute_nodes(key, missing, seas, headings, quantities)
+
+    def _compute_nodes(self, key, missing, seas, headings, quantities):
         t = self.transfer
-        per_node = t.axes["froude"].size * headings.size * seas.shape[0] \
-            * t.integration_omega.size
+        # the transfer functions (Froude x headings) and the spectra (sea states) of a node,
+        # on the integration frequencies: the statistics contract the two (nothing of size
+        # Froude x headings x sea states x frequencies is formed)
+        per_node = (self.froude_index.size * headings.size + seas.shape[0]) \
+            * t.integration_omega.size * sum(q in quantities for q, _ in t.columns)
         block = max(1, _BLOCK_ELEMENTS // per_node)
         for start in range(0, len(missing), block):
             part = missing[start:start + block]
@@ -171,7 +185,7 @@ class ClimateStatistics:
                 froude=t.axes["froude"][self.froude_index][None, :, None],
                 heading_deg=headings[None, None, :], lbp_m=lbp[add],
                 hs_m=seas[:, 0], tp_s=seas[:, 1], spectrum=self.spectrum,
-                spreading_s=self.spreading_s)
+                spreading_s=self.spreading_s, quantities=quantities)
             for n, node in enumerate(part):
                 entry = {}
                 for quantity, v in stats.values.items():
@@ -188,11 +202,34 @@ class ClimateStatistics:
 _ADDED = "added_resistance_1e3_over_rho_g_lbp3"
 
 
+# A hull within this fraction of a cell from a node is taken at the node (its statistics
+# change by at most that fraction of the difference between the neighbouring nodes): the
+# printed dimensions of a ship give ratios such as L/B 7.0001 that are the node's, and
+# each node saved is a node whose statistics need not be computed.
+NODE_SNAP = 1e-4
+
+
+def _snapped(w):
+    """Axis weights with positions within NODE_SNAP of a node moved onto it."""
+    import dataclasses
+
+    if w.single:
+        return w
+    low, high = w.frac < NODE_SNAP, w.frac > 1.0 - NODE_SNAP
+    inside = ~w.beyond
+    frac = np.where(inside & low, 0.0, np.where(inside & high, 1.0, w.frac))
+    return dataclasses.replace(w, frac=frac)
+
+
 def _lattice(lbp):
     """The lattice indices (H, 2) bracketing each LBP and the position between them."""
     u = np.log(np.asarray(lbp, float)) / np.log(LBP_LATTICE_RATIO)
     k = np.floor(u)
-    return np.stack([k, k + 1], axis=-1).astype(int), u - k
+    frac = u - k
+    frac = np.where(frac < NODE_SNAP, 0.0, np.where(frac > 1.0 - NODE_SNAP, 1.0, frac))
+    low = np.where(frac == 1.0, k + 1, k)
+    high = np.where(frac == 0.0, k, k + 1)
+    return np.stack([low, high], axis=-1).astype(int), frac
 
 
 def _distinct(rows):

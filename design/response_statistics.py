@@ -81,18 +81,49 @@ def _checked_grid(omega, density):
 
 
 def encounter_moments(omega, density, speed_ms, heading_rad, orders=(0, 2, 4),
-                      omega_max=None, g=G):
+                      omega_max=None, g=G, spectrum=None):
     """m_n of the response in encounter frequency: array (len(orders), ...).
 
     ``density`` is |H|^2 S on the wave frequencies ``omega`` (last axis); ``omega_max``
-    truncates the integral at a wave frequency (the cut-off of METHOD section 2)."""
+    truncates the integral at a wave frequency (the cut-off of METHOD section 2).  With
+    ``spectrum`` (S on the same frequencies), ``density`` is |H|^2 alone and the product is
+    summed without being formed (one contraction: many sea states against many transfer
+    functions, their leading axes broadcast)."""
     omega, density = _checked_grid(omega, density)
     weights = trapezoid_weights(omega)
     if omega_max is not None:
         weights = weights * (omega <= omega_max)
     c = encounter_coefficient(speed_ms, heading_rad, g)[..., None]
     abs_we = np.abs(omega - c * omega**2)
-    return np.stack([np.sum(density * weights * abs_we**n, axis=-1) for n in orders])
+    if spectrum is None:
+        return np.stack([np.sum(density * weights * abs_we**n, axis=-1) for n in orders])
+    kernel = np.stack([density * (weights * abs_we**n) for n in orders])
+    return frequency_contraction(kernel, spectrum)
+
+
+def frequency_contraction(a, b):
+    """sum_g a[..., 0, g] b[..., k, g] for ``a`` (..., 1, G) and ``b`` (..., K, G), their
+    leading axes broadcast: the result (..., K).  Written as matrix products, one per
+    element of the axes along which ``b`` varies, the axes along which only ``a`` varies
+    being the rows (many transfer functions against many sea states, nothing of size
+    rows x K x G formed)."""
+    a, b = np.asarray(a), np.asarray(b)
+    lead = np.broadcast_shapes(a.shape[:-2], b.shape[:-2])
+    nd, (k, g) = len(lead), b.shape[-2:]
+    b_lead = (1,) * (nd - (b.ndim - 2)) + b.shape[:-2]
+    batch = [i for i in range(nd) if b_lead[i] != 1]
+    rows = [i for i in range(nd) if b_lead[i] == 1]
+    a_full = np.broadcast_to(a.reshape(a.shape[:-2] + (g,)), lead + (g,))
+    batch_shape = tuple(lead[i] for i in batch)
+    row_shape = tuple(lead[i] for i in rows)
+    a_t = a_full.transpose(batch + rows + [nd]).reshape(batch_shape + (-1, g))
+    b_t = np.broadcast_to(b.reshape(b_lead + (k, g)),
+                          tuple(lead[i] if i in batch else 1 for i in range(nd)) + (k, g))
+    b_t = b_t.reshape(batch_shape + (k, g))
+    out = np.matmul(a_t, np.swapaxes(b_t, -1, -2))          # batch + (rows, K)
+    out = out.reshape(batch_shape + row_shape + (k,))
+    order = np.argsort(batch + rows)                        # back to the leading order
+    return out.transpose(list(order) + [nd])
 
 
 def _cumulative(omega, density):

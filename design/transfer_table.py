@@ -245,8 +245,9 @@ class TransferTable:
     def statistics(self, *, lb, bt, cb, froude, lbp_m, hs_m, tp_s=None, tz_s=None,
                    heading_deg=180.0, spectrum: WaveSpectrum | None = None,
                    spreading_s=None, spreading_step_deg=15.0,
-                   extrapolate=False) -> TransferStatistics:
-        """The statistics of every column in each sea state.
+                   extrapolate=False, quantities=None) -> TransferStatistics:
+        """The statistics of every column (or of the columns of ``quantities``) in each
+        sea state.
 
         Query points (shape Q): ``lb``, ``bt``, ``cb``, ``froude``, ``heading_deg`` (the
         mean wave direction, 180 head seas) and ``lbp_m`` broadcast.  Sea states (shape K):
@@ -266,12 +267,14 @@ class TransferTable:
                                      for v in (lb, bt, cb, froude)))
         mean_deg = np.asarray(heading_deg, dtype=float)
         if spreading_s is None:
-            parts, outside = self._long_crested(*hull[:4], lbp, mean_deg, sea, extrapolate)
+            parts, outside = self._long_crested(*hull[:4], lbp, mean_deg, sea, extrapolate,
+                                                quantities)
         else:
             directions, weights = _spreading(mean_deg, spreading_s, spreading_step_deg)
             add = (Ellipsis, None)
             per_direction, outside = self._long_crested(
-                *(v[add] for v in hull[:4]), lbp[add], directions, sea, extrapolate)  # Q', D, K
+                *(v[add] for v in hull[:4]), lbp[add], directions, sea, extrapolate,
+                quantities)  # Q', D, K
             # (Q', D, K) with weights (Q, D) -> (Q, K); the weights sum to one, so the
             # share of the spectrum outside the frequencies comes out unchanged
             parts = {key: np.sum(v * weights[..., None], axis=-2)
@@ -279,7 +282,8 @@ class TransferTable:
             outside = np.broadcast_to(outside.any(axis=-1), parts["outside_share"].shape[:-1])
         return self._assemble(parts, sea.shape, outside)
 
-    def _long_crested(self, lb, bt, cb, froude, lbp, heading_deg, sea, extrapolate):
+    def _long_crested(self, lb, bt, cb, froude, lbp, heading_deg, sea, extrapolate,
+                      quantities=None):
         """Additive parts of the statistics at query points Q (all arguments broadcast) in
         long-crested seas: per column (c, "m") the moments (3, Q, K) or the mean added
         resistance (Q, K), (c, "near") their part from near omega_e = 0, and
@@ -304,6 +308,8 @@ class TransferTable:
         near = (np.abs(omega_e) < self.zero_encounter_band)[..., None, :]  # Q, 1, G
         parts = {}
         for c, (quantity, _) in enumerate(self.columns):
+            if quantities is not None and quantity not in quantities:
+                continue
             per_wave = fine[..., c][..., None, :]                       # Q, 1, G
             if quantity == ADDED_RESISTANCE:
                 parts[c, "m"] = mean_in_irregular_sea(per_wave, omega, density)
@@ -312,10 +318,11 @@ class TransferTable:
                 continue
             cut = self.relative_velocity_cutoff \
                 if quantity == "relative_velocity_rms_over_sqrt_g_lbp" else None
-            parts[c, "m"] = encounter_moments(omega, per_wave * density, speed, heading_rad,
-                                              (0, 2, 4), cut, g=1.0)
-            parts[c, "near"] = encounter_moments(omega, np.where(near, per_wave, 0.0) * density,
-                                                 speed, heading_rad, (0,), cut, g=1.0)[0]
+            parts[c, "m"] = encounter_moments(omega, per_wave, speed, heading_rad,
+                                              (0, 2, 4), cut, g=1.0, spectrum=density)
+            parts[c, "near"] = encounter_moments(omega, np.where(near, per_wave, 0.0),
+                                                 speed, heading_rad, (0,), cut, g=1.0,
+                                                 spectrum=density)[0]
         covered = spectral_moments(omega, density, orders=(0,))[0]
         outside_share = 1.0 - covered / (sea.hs_m / lbp[..., None]) ** 2 * 16.0
         parts["outside_share"] = np.broadcast_to(outside_share, lb.shape + sea.hs_m.shape)
@@ -326,6 +333,8 @@ class TransferTable:
         shape = parts["outside_share"].shape[:-1] + sea_shape
         values, moments, shares = {}, {}, {}
         for c, (quantity, _) in enumerate(self.columns):
+            if (c, "m") not in parts:  # not asked for
+                continue
             m, near = parts[c, "m"], parts[c, "near"]
             total = m if quantity == ADDED_RESISTANCE else m[0]
             values[c] = total if quantity == ADDED_RESISTANCE else np.sqrt(total)
@@ -333,7 +342,8 @@ class TransferTable:
             if quantity != ADDED_RESISTANCE:
                 moments[c] = m
         out_values, out_moments, out_shares, stations = {}, {}, {}, {}
-        for quantity in dict.fromkeys(q for q, _ in self.columns):
+        for quantity in dict.fromkeys(q for c, (q, _) in enumerate(self.columns)
+                                      if c in values):
             cols = [c for c, (q, _) in enumerate(self.columns) if q == quantity]
             st = [self.columns[c][1] for c in cols]
 

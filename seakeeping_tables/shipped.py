@@ -8,6 +8,7 @@ them itself (the study builders hand the model a table object).
 
 from __future__ import annotations
 
+import functools
 from importlib import resources
 
 from design.errors import UserError
@@ -40,6 +41,7 @@ def regenerated_table() -> SeakeepingTable:
         return SeakeepingTable.load(path)
 
 
+@functools.lru_cache(maxsize=1)
 def transfer_table() -> TransferTable:
     """The family's transfer functions at every heading (``seadesign tables build
     --transfer``): :class:`design.transfer_table.TransferTable`."""

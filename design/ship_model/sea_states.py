@@ -28,6 +28,9 @@ from design.ship_model.settings import SPEED_BRACKET_MS
 J_TOLERANCE = 2e-6  # advance ratio: about 3e-5 m/s in speed
 J_ACCEPT_NEWTON = 1e-4  # a Newton step this small is the last (see _solve_sea_state)
 NEWTON_ITERATIONS = 12
+# Up to this many sea states each starts from its neighbour's solution (the 1972 histograms
+# of 6 - 21 sea states); a climate's hundreds are solved as one batch from the design point.
+OUTWARD_SEA_STATES = 32
 
 
 def _derivative(coefficients):
@@ -76,7 +79,8 @@ class AttainableSpeed:
 
     def solve(self):
         """Speed (n, m) at the engine's limit in every sea state, the advance ratio there,
-        and a mask of designs whose solve failed (NaN speeds).
+        and a mask of designs whose solve failed (NaN speeds); ``hove_to`` (n, m) marks the
+        sea states where the ship cannot make steerage way (NaN speeds there too).
 
         Each sea state after the first starts one Newton step from the neighbour's last
         iterate: at a given J the speed is the engine's, whatever the sea, so the
@@ -84,6 +88,8 @@ class AttainableSpeed:
         resistance are evaluated for the step (about half a residual)."""
         s, par, j0 = self.stage, self.par, self.j0
         n, m = s.h_of.size, s.route.h13_m.size
+        if m > OUTWARD_SEA_STATES:
+            return self._finish(*self._solve_all_at_once())
         v_power, advance = np.full((n, m), np.nan), np.full((n, m), np.nan)
         converged = np.zeros((n, m), bool)
         last = {}  # per solved sea state: its last iterate and the calm parts there
@@ -105,23 +111,54 @@ class AttainableSpeed:
                                     par["rated_n"])
             v = speed_at_advance_ratio(j, rev, par["wake"], par["d"])
             v_power[:, jj], advance[:, jj], converged[:, jj] = v, j, done
+        return self._finish(v_power, advance, converged)
+
+    def _solve_all_at_once(self):
+        """The solve of every (design, sea state) cell as one batch, each started from the
+        design point (a climate's hundreds of sea states: one loop of Newton steps instead
+        of one per sea state)."""
+        s = self.stage
+        n, m = s.h_of.size, s.route.h13_m.size
+        i, jj = np.repeat(np.arange(n), m), np.tile(np.arange(m), n)
+        par = compact(self.par, i)
+        par["sea"] = jj
+        curves = s.sea.added.take((s.h_of[i], jj))
+        j0 = self.j0[i]
+        j = self.design["advance_ratio"][i]
+        j = np.clip(np.where(np.isfinite(j), j, 0.5 * j0), 0.05 * j0, 0.99 * j0)
+        j, done, _ = self._solve_sea_state(j, np.zeros(i.size), j0.copy(), curves, None, par)
+        kq = prop._horner(par["b"], j)
+        rev = limit_revolutions(self.kind, self.brake_per_n3(kq, par), par["rated_p"],
+                                par["rated_n"])
+        v = speed_at_advance_ratio(j, rev, par["wake"], par["d"])
+        return v.reshape(n, m), j.reshape(n, m), done.reshape(n, m)
+
+    def _finish(self, v_power, advance, converged):
+        """The solve's results, failures and hove-to cells marked (see :meth:`solve`)."""
         inside = (v_power >= SPEED_BRACKET_MS[0]) & (v_power <= SPEED_BRACKET_MS[1])
-        failed = ~(converged & inside).all(axis=1) | self.design["failed"]
-        nan = failed[:, None]
+        # below the bracket the sea's resistance exceeds what the engine can push through
+        # at steerage way: on a route of time shares the ship is hove to there (see
+        # design.ship_model.solve); on the 1972 histogram of distance shares it cannot be
+        hove_to = (v_power < SPEED_BRACKET_MS[0]) & (self.stage.route.averaging == "time")
+        failed = ~(converged & inside | hove_to).all(axis=1) | self.design["failed"]
+        nan = failed[:, None] | hove_to
+        self.hove_to = hove_to & ~failed[:, None]
         return np.where(nan, np.nan, v_power), np.where(nan, np.nan, advance), failed
 
-    def _solve_sea_state(self, j, lo, hi, curves, jj):
+    def _solve_sea_state(self, j, lo, hi, curves, jj, p=None):
         """The advance ratio at the engine's limit in sea state ``jj``, from ``j`` within
         the sign bracket (lo, hi): safeguarded Newton steps (bisection of the bracket where
         a step leaves it).  A design stops iterating once converged -- its result does not
         depend on the other designs of the batch -- and the work is compacted to the
         unconverged designs.  Also returns each design's last evaluated J and the calm
-        parts there (see :meth:`residual`)."""
+        parts there (see :meth:`residual`).  ``p``: the designs' parameters (default all
+        of the batch's); with ``jj`` None, each element's sea state is ``p["sea"]``."""
         n = j.size
         j, lo, hi = np.array(j, dtype=float), lo.copy(), hi.copy()
         done = np.zeros(n, bool)
         x_last, calm_last = j.copy(), [np.zeros(n) for _ in range(3)]
-        act, p = np.arange(n), self.par  # a superset of the unconverged designs
+        act = np.arange(n)  # a superset of the unconverged designs
+        p = self.par if p is None else p
         for _ in range(NEWTON_ITERATIONS):
             x = j[act]
             f, df, calm_parts = self.residual(x, p, curves, jj)
@@ -169,7 +206,7 @@ class AttainableSpeed:
             calm_parts = (s.calm_resistance(v, weights, rows),
                           SpeedTable.gather(s.calm, slope_weights), s.fouling(v, rows))
         calm, calm_slope, fouling = calm_parts
-        u, psi = s.wind_of(jj)
+        u, psi = s.wind_of(p["sea"] if jj is None else jj)
         wind, waves, waves_slope = s.sea_resistance(v, rows, curves, (u, psi), waves_slope=True)
         r = calm + fouling + wind + waves
         loading = thrust_loading(r, v, wake, t, d, s.rho)
@@ -194,6 +231,14 @@ def advance_ratio_at(stage: HullStage, design: dict, speed, cells) -> np.ndarray
     curves = stage.sea.added.take((hr, jj))
     r = stage.resistance(speed, weights, hr, curves, stage.wind_of(jj))
     wake, t = design["wake"][i], design["thrust_deduction"][i]
-    c = thrust_loading(r, speed, wake, t, stage.diameter[hr], stage.rho)
+    c = idle_loading(thrust_loading(r, speed, wake, t, stage.diameter[hr], stage.rho))
     return prop.advance_ratio_for_loading(c, design["pitch_ratio"][i], stage.area_ratio,
                                           stage.blades, design["reynolds"][i])
+
+
+def idle_loading(kt_over_j2):
+    """The thrust loading, where the ship needs no thrust held at zero: slowed down for the
+    motion limits in a following wind and sea that push harder than the hull resists, the
+    propeller idles at zero thrust (J at KT = 0) rather than brakes (a windmilling or
+    astern propeller is outside the open-water data)."""
+    return np.maximum(kt_over_j2, 0.0)

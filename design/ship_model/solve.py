@@ -39,7 +39,7 @@ from design.ship_model.design_point import design_point
 from design.ship_model.hull_stage import HullStage, expand
 from design.ship_model.result import binding_names, ship_dataset
 from design.ship_model.sea_curves import margins_at
-from design.ship_model.sea_states import AttainableSpeed, advance_ratio_at
+from design.ship_model.sea_states import AttainableSpeed, advance_ratio_at, idle_loading
 from design.ship_model.settings import SPEED_BRACKET_MS, Alternatives, Method
 from design.ship_model.speed_reduction import speed_with_motion_limits
 from design.ship_model.stages import limit_margins, operating_stage
@@ -93,20 +93,27 @@ class ShipModel:
                 violated = np.zeros(v_power.shape, bool)
                 floor_margin = np.full(v_power.shape, np.nan)
                 j_motion = j_power
+                hove_to = np.zeros(v_power.shape, bool)
             else:
-                v_power, j_power, failed = AttainableSpeed(
-                    self.stage, self.engine.kind, self.service_power, design).solve()
+                solve = AttainableSpeed(self.stage, self.engine.kind, self.service_power,
+                                        design)
+                v_power, j_power, failed = solve.solve()
+                hove_to = solve.hove_to
                 v_motion, binding, violated, floor_margin = speed_with_motion_limits(
                     self.stage, v_power)
                 j_motion = self._advance_ratio_with_motions(design, v_power, v_motion,
                                                             j_power)
             brake = self._brake_power(design, v_motion, j_motion)
+            # hove to: no way made good, the engine at its service power
+            v_power, v_motion = (np.where(hove_to, 0.0, v) for v in (v_power, v_motion))
+            brake = np.where(hove_to, self.service_power[:, None], brake)
             fuel, fuel_flag = fuel_rate_kg_s(self.engine, brake, self.power[:, None])
             # a design every solve accepted must have finite figures: anything else is
             # a failure of the model, reported as such (never a silent NaN)
             finite = (np.isfinite(v_power) & np.isfinite(v_motion) & np.isfinite(fuel)).all(1)
             self._non_finite = ~failed & ~finite
             failed = failed | self._non_finite
+            self._hove_to = hove_to
             return self._dataset(design, failed, v_power, v_motion, j_power, j_motion,
                                  binding, violated, floor_margin, brake, fuel, fuel_flag,
                                  detail)
@@ -178,6 +185,7 @@ class ShipModel:
             "brake_power_with_motions_kw": brake / 1e3,
             "fuel_rate_t_per_day": fuel * DAY / TONNE,
             "fuel_part_load_extrapolated": fuel_flag & ~failed[:, None],
+            "hove_to": self._hove_to,
         }
         with np.errstate(all="ignore"):
             motion_floor = np.where(failed, np.nan, np.nanmin(
@@ -192,6 +200,8 @@ class ShipModel:
             "fuel_t_per_sea_day": fuel_per_m * avg_motion * DAY / TONNE,
             "fuel_t_per_nm": fuel_per_m * NAUTICAL_MILE / TONNE,
             "motion_floor_margin": motion_floor,
+            "time_share_hove_to": (self._hove_to * f).sum(axis=1)
+            if self.route.averaging == "time" else np.zeros(self.n),
             "installed_power_kw": self.power / 1e3,
             "design_speed_kn": design["speed"] / KN,
             "design_pitch_ratio": design["pitch_ratio"],
@@ -215,8 +225,13 @@ class ShipModel:
     def _detail(self, design, v_power, v_motion, j_power, j_motion) -> dict:
         """The operating stage and the limit margins at both final speeds."""
         out = {}
+        # hove to, there is no operating point: its figures are NaN (evaluated at a
+        # placeholder point, the relations refusing a zero speed)
+        hove_to = self._hove_to
         for label, v, j in (("resistance_only", v_power, j_power),
                             ("with_motions", v_motion, j_motion)):
+            v = np.where(hove_to, SPEED_BRACKET_MS[0], v)
+            j = np.where(hove_to, design["advance_ratio"][:, None], j)
             state = self.operating_state(v, j)
             out[f"rpm_{label}"] = state["n"] * 60.0
             out[f"propulsive_efficiency_{label}"] = state["propulsive_efficiency"]
@@ -231,7 +246,7 @@ class ShipModel:
                                        design_n=design["n"][:, None], hull=self.hull,
                                        method=self.method, motion_values=None)
                 out["margin_engine"] = np.min(np.stack(list(engine.values())), axis=0)
-        return out
+        return {k: np.where(hove_to, np.nan, v) for k, v in out.items()}
 
     # -------------------------------------------------------------- at given speeds
     def _per_design(self, ndim):
@@ -287,8 +302,8 @@ class ShipModel:
         ndim = np.ndim(speed)
         per = self._per_design(ndim)
         diameter = np.reshape(self.diameter, (-1,) + (1,) * (ndim - 1))
-        c = thrust_loading(self.resistance(speed)["total"], speed, per["wake"],
-                           per["thrust_deduction"], diameter, self.hull.rho)
+        c = idle_loading(thrust_loading(self.resistance(speed)["total"], speed, per["wake"],
+                                        per["thrust_deduction"], diameter, self.hull.rho))
         p = self.method.propulsion
         j = prop.advance_ratio_for_loading(c, per["pitch_ratio"], p.area_ratio, p.blades,
                                            per["reynolds"])
