@@ -233,6 +233,8 @@ class DesignProblem:
         notes = []
         for name in HULL_VARIABLES:
             notes += self._within_table(name, name, *b[name], f"design_space.{name}")
+        if self.route.averaging == "time":  # climate statistics: no sea axis to leave
+            return notes
         lbp_lo, lbp_hi = self._lbp_range()
         design_h13 = self.method.design_sea_h13_m(self.route)
         h13 = np.append(self.route.h13_m, design_h13)

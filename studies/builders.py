@@ -13,7 +13,12 @@ from pathlib import Path
 
 import numpy as np
 
-from design.added_resistance_table import with_added_resistance
+from dataclasses import replace
+
+from design.added_resistance_table import transfer_with_added_resistance, with_added_resistance
+from design.climate import BUILTIN_CLIMATES, headings_from_table, read_climate
+from design.climate_route import ClimateRoute, HeavyWeatherPolicy, Leg
+from design.climate_statistics import ClimateStatistics
 from design.economics import EconomicCoefficients, crf
 from design.engine import Engine, PartLoadTable
 from design.environment import Route, builtin_routes
@@ -23,16 +28,22 @@ from design.motion_limits import MotionLimits
 from design.ship_model import Method, PropulsionSettings
 from design.seakeeping_table import SeakeepingTable
 from design.seaway import Allowances
+from design.spectra import WaveSpectrum
+from design.transfer_table import TransferTable
 from design.units import KN, NAUTICAL_MILE
 from optimisers.problem import HULL_VARIABLES, DesignProblem
 from seakeeping_tables.shipped import regenerated_table, sample_table
+from seakeeping_tables.shipped import transfer_table as _shipped_transfer
 from studies.design_study import DesignStudySpec, load_design_study
 from studies.study import StudySpec
+from studies.user_files import check_input_file, check_text_file
 
 
 # ---------------------------------------------------------------------- ship model
-def make_route(spec: StudySpec) -> Route:
+def make_route(spec: StudySpec) -> Route | ClimateRoute:
     r = spec.route
+    if r.legs is not None:
+        return make_climate_route(r)
     if r.h13_m is None:
         routes = builtin_routes()
         if r.name not in routes:
@@ -45,11 +56,40 @@ def make_route(spec: StudySpec) -> Route:
                  None if r.distance_nm is None else r.distance_nm * NAUTICAL_MILE, r.description)
 
 
-def make_table(name: str, added_resistance: str = "table",
-               box: dict | None = None) -> SeakeepingTable:
+def make_climate_route(r) -> ClimateRoute:
+    """A route of legs with wave climates (built-in names or climate files)."""
+    legs = []
+    for k, leg in enumerate(r.legs):
+        where = f"route leg {leg.name!r}"
+        if leg.climate in BUILTIN_CLIMATES:
+            climate = BUILTIN_CLIMATES[leg.climate]()
+        else:
+            check_text_file(Path(leg.climate), f"{where}: climate file")
+            climate = read_climate(leg.climate)
+        if leg.headings is not None:
+            climate = replace(climate, headings=headings_from_table(leg.headings, where))
+        legs.append(Leg(leg.name, leg.distance_nm * NAUTICAL_MILE, climate,
+                        time_share=leg.time_share, season=leg.season,
+                        reversed_headings=leg.reversed_headings))
+    policy = None if r.heavy_weather is None else HeavyWeatherPolicy(
+        r.heavy_weather.hs_above_m, r.heavy_weather.angle_deg)
+    return ClimateRoute(r.name, tuple(legs), WaveSpectrum(r.spectrum, r.jonswap_gamma),
+                        r.spreading_s, policy, r.wind_relation, r.description)
+
+
+def make_table(name: str, added_resistance: str = "table", box: dict | None = None,
+               route=None):
     """The study's seakeeping table (shipped or a file), its added resistance by the study's
     method (``box``: the hull ranges its designs lie in, see
-    :func:`design.added_resistance_table.with_added_resistance`)."""
+    :func:`design.added_resistance_table.with_added_resistance`).  A route of climates
+    (:class:`design.climate_route.ClimateRoute`) gets the statistics of its sea states
+    from the table of transfer functions (:class:`design.climate_statistics.ClimateStatistics`)."""
+    if isinstance(route, ClimateRoute):
+        return make_climate_statistics(name, added_resistance, box, route)
+    if name == "transfer" or name.endswith(".npz"):
+        raise UserError(f"seakeeping table {name!r}: the table of transfer functions serves "
+                        "routes of wave climates ([[route.legs]]); an H13 histogram route "
+                        "reads the statistics table ('regenerated' or 'published_sample')")
     if name == "published_sample":
         table = sample_table()
     elif name == "regenerated":
@@ -61,6 +101,19 @@ def make_table(name: str, added_resistance: str = "table",
                             "or an existing file")
         table = SeakeepingTable.load(path)
     return with_added_resistance(table, added_resistance, box)
+
+
+def make_climate_statistics(name, added_resistance, box, route) -> ClimateStatistics:
+    """The statistics of a climate route's sea states from the transfer table ('transfer'
+    or, as for any other name of a shipped statistics table, the shipped one; else an
+    ``.npz`` file of ``seadesign tables build --transfer``)."""
+    if name in ("transfer", "regenerated", "published_sample"):
+        transfer = _shipped_transfer()
+    else:
+        check_input_file(Path(name), "seakeeping table")
+        transfer = TransferTable.load(name)
+    transfer = transfer_with_added_resistance(transfer, added_resistance, box)
+    return ClimateStatistics(transfer, route.spectrum, route.spreading_s)
 
 
 def hull_box(lb, bt, cb) -> dict:
@@ -120,7 +173,8 @@ def design_problem(spec: DesignStudySpec) -> DesignProblem:
         study_record=spec.model_dump(mode="json"), chunk_size=spec.sweep.chunk_size,
         route=route, table=make_table(spec.study.seakeeping_table,
                                       spec.method.added_resistance,
-                                      hull_box(grids["lb"], grids["bt"], grids["cb"])),
+                                      hull_box(grids["lb"], grids["bt"], grids["cb"]),
+                                      route),
         method=method,
         engine_template=make_engine(spec, 1.0), coefficients=coefficients,
         grids=grids, size_mode=size.mode,

@@ -31,7 +31,7 @@ def check_design_sea_state(design_h13_m: float | None, route, origin: str) -> li
     unit mistake), warned between its bins."""
     if design_h13_m is None:
         return []
-    h13 = np.asarray(route.h13_m, dtype=float)
+    h13 = np.unique(np.asarray(route.h13_m, dtype=float))  # a climate's Hs classes once
     if np.any(np.abs(h13 / design_h13_m - 1.0) <= SEA_STATE_TOLERANCE):
         return []
     bins = ", ".join(f"{v:.2f}" for v in h13)
@@ -69,12 +69,13 @@ def check_ships_in_table(spec, route, origin: str) -> None:
     ships = list(spec.ships.values())
     table = make_table(spec.study.seakeeping_table, spec.method.added_resistance,
                        hull_box([s.lb_value for s in ships], [s.bt_value for s in ships],
-                                [s.cb for s in ships]))
+                                [s.cb for s in ships]), route)
     design_h13 = spec.method.design_sea_state_h13_m
     h13 = np.append(route.h13_m, [] if design_h13 is None else [design_h13])
     for name, ship in spec.ships.items():
-        values = {"lb": [ship.lb_value], "bt": [ship.bt_value], "cb": [ship.cb],
-                  "h13_over_lbp": h13 / ship.lbp_m}
+        values = {"lb": [ship.lb_value], "bt": [ship.bt_value], "cb": [ship.cb]}
+        if route.averaging == "distance":  # the statistics table's sea axis
+            values["h13_over_lbp"] = h13 / ship.lbp_m
         for axis, vals in values.items():
             lo, hi = table_extent(table, axis)
             bad = [v for v in vals if not lo <= v <= hi]

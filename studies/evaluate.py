@@ -44,7 +44,7 @@ def evaluate_spec(spec: StudySpec) -> StudyResults:
     names = list(spec.ships)
     hull = make_hulls(spec, notes)
     table = make_table(spec.study.seakeeping_table, spec.method.added_resistance,
-                       hull_box(hull.lb, hull.bt, hull.cb))
+                       hull_box(hull.lb, hull.bt, hull.cb), route)
     power_w, power_notes = installed_power(spec, hull, method.allowances)
     notes += power_notes
     ships = spec.ships.values()
@@ -142,27 +142,10 @@ def _optional_all(values, what):
 def results_to_dict(results: StudyResults) -> dict:
     ds = results.dataset
     ships = {}
-    for name in ds["design"].values:
+    climate = ds.attrs.get("averaging") == "time"
+    for i, name in enumerate(ds["design"].values):
         d = ds.sel(design=name)
-        sea_states = []
-        for j in range(ds.sizes["sea_state"]):
-            s = d.isel(sea_state=j)
-            sea_states.append({
-                "h13_m": float(s["h13_m"]), "h13_ft": float(s["h13_m"]) / FT,
-                "fraction": float(s["fraction"]),
-                "speed_resistance_only_kn": float(s["speed_resistance_only_kn"]),
-                "speed_with_motions_kn": float(s["speed_with_motions_kn"]),
-                "binding_limit": s["binding_limit"].item() or None,
-                "limits_violated_at_floor": bool(s["limits_violated_at_floor"]),
-                "table_extrapolated": bool(s["table_extrapolated"]),
-                "rpm_resistance_only": float(s["rpm_resistance_only"]),
-                "rpm_with_motions": float(s["rpm_with_motions"]),
-                "propulsive_efficiency_resistance_only": float(s["propulsive_efficiency_resistance_only"]),
-                "propulsive_efficiency_with_motions": float(s["propulsive_efficiency_with_motions"]),
-                "brake_power_with_motions_kw": float(s["brake_power_with_motions_kw"]),
-                "fuel_t_per_day": float(s["fuel_rate_t_per_day"]),
-                "fuel_part_load_extrapolated": bool(s["fuel_part_load_extrapolated"]),
-            })
+        sea_states = _sea_state_records(ds, i, climate)
         ships[str(name)] = {
             "average_speed_kn": {
                 "resistance_only": float(d["average_speed_resistance_only_kn"]),
@@ -196,6 +179,48 @@ def results_to_dict(results: StudyResults) -> dict:
             "notes": results.notes, "ships": ships}
 
 
+# the per-sea-state figures of the JSON output: key -> (variable, kind)
+_SEA_STATE_FIELDS = {
+    "speed_resistance_only_kn": "speed_resistance_only_kn",
+    "speed_with_motions_kn": "speed_with_motions_kn",
+    "binding_limit": "binding_limit",
+    "limits_violated_at_floor": "limits_violated_at_floor",
+    "table_extrapolated": "table_extrapolated",
+    "rpm_resistance_only": "rpm_resistance_only",
+    "rpm_with_motions": "rpm_with_motions",
+    "propulsive_efficiency_resistance_only": "propulsive_efficiency_resistance_only",
+    "propulsive_efficiency_with_motions": "propulsive_efficiency_with_motions",
+    "brake_power_with_motions_kw": "brake_power_with_motions_kw",
+    "fuel_t_per_day": "fuel_rate_t_per_day",
+    "fuel_part_load_extrapolated": "fuel_part_load_extrapolated",
+}
+
+
+def _sea_state_records(ds, i: int, climate: bool) -> list[dict]:
+    """The sea states of design ``i`` as JSON records (columns read once, not per state);
+    a climate route's also carry the period, heading, leg and whether the ship is hove
+    to."""
+    columns = {"h13_m": ds["h13_m"].values.tolist(),
+               "h13_ft": (ds["h13_m"].values / FT).tolist(),
+               "fraction": ds["fraction"].values.tolist()}
+    if climate:
+        columns.update(tp_s=ds["tp_s"].values.tolist(),
+                       heading_deg=ds["heading_deg"].values.tolist(),
+                       course_factor=ds["course_factor"].values.tolist(),
+                       leg=ds["leg"].values.tolist(),
+                       hove_to=ds["hove_to"].values[i].tolist())
+    for key, var in _SEA_STATE_FIELDS.items():
+        values = ds[var].values[i]
+        if var == "binding_limit":
+            columns[key] = [v or None for v in values.tolist()]
+        elif values.dtype == bool:
+            columns[key] = values.tolist()
+        else:
+            columns[key] = [None if not np.isfinite(v) else float(v) for v in values]
+    keys = list(columns)
+    return [dict(zip(keys, row)) for row in zip(*columns.values())]
+
+
 def results_to_json(results: StudyResults, path: Path) -> None:
     path.write_text(json.dumps(results_to_dict(results), indent=2) + "\n")
 
@@ -205,6 +230,9 @@ def print_results(results: StudyResults) -> None:
     out = [f"{results.spec.study.name}", f"route {ds.attrs['route']}, seakeeping table "
            f"{ds.attrs['seakeeping_table']}, engine {ds.attrs['engine']}"]
     out += [f"  note: {n}" for n in results.notes]
+    if ds.attrs.get("averaging") == "time":
+        print("\n".join(out + climate_summary(results)))
+        return
     for name in ds["design"].values:
         d = ds.sel(design=name)
         out.append("")
@@ -238,3 +266,46 @@ def print_results(results: StudyResults) -> None:
                    f"{float(d['yearly_fuel_t']):,.0f} t per year "
                    f"({results.spec.operation.sea_days_per_year:g} sea days)")
     print("\n".join(out))
+
+
+def climate_summary(results: StudyResults) -> list[str]:
+    """The console summary of a climate route: per ship the speed with the motion limits
+    by Hs class and heading (time-weighted over the periods and legs), where each limit
+    binds, and the route averages (the JSON output holds every sea state)."""
+    ds = results.dataset
+    out = []
+    hs, heading = ds["h13_m"].values, ds["heading_deg"].values
+    classes, headings = np.unique(hs), np.unique(heading)
+    fraction = ds["fraction"].values
+    for i, name in enumerate(ds["design"].values):
+        d = ds.sel(design=name)
+        v = ds["speed_with_motions_kn"].values[i]
+        out += ["", f"Ship {name}: installed {float(d['installed_power_kw']):,.0f} kW; design "
+                f"point Hs {ds.attrs['design_h13_m']:.2f} m, head seas: "
+                f"{float(d['design_speed_kn']):.2f} kn, P/D {float(d['design_pitch_ratio']):.3f}, "
+                f"eta_D {float(d['design_propulsive_efficiency']):.3f}",
+                "  speed with motion limits [kn] by Hs and heading (180 head seas), "
+                "time-weighted over periods and legs; share of the time at sea"]
+        out.append(f"  {'Hs m':>5} " + "".join(f"{h:>7.0f}" for h in headings) + "  share %")
+        for c in classes:
+            row = []
+            for h in headings:
+                sel = (hs == c) & (heading == h)
+                w = fraction[sel].sum()
+                row.append(f"{np.sum(v[sel] * fraction[sel]) / w:7.2f}" if w > 0 else " " * 7)
+            out.append(f"  {c:5.1f} " + "".join(row) + f"  {100 * fraction[hs == c].sum():7.2f}")
+        binding = ds["binding_limit"].values[i]
+        shares = {b: fraction[binding == b].sum() for b in np.unique(binding) if b}
+        hove = float(d["time_share_hove_to"])
+        text = ", ".join(f"{b} {100 * s:.1f} %" for b, s in sorted(shares.items(),
+                                                                  key=lambda x: -x[1]))
+        out.append(f"  a motion limit binds {100 * sum(shares.values()):.1f} % of the time"
+                   + (f" ({text})" if text else "")
+                   + (f"; hove to {100 * hove:.3g} % of the time" if hove else ""))
+        out.append(f"  route-averaged speed made good (time-weighted): "
+                   f"{float(d['average_speed_resistance_only_kn']):.2f} kn without, "
+                   f"{float(d['average_speed_with_motions_kn']):.2f} kn with motion limits")
+        out.append(f"  fuel: {float(d['fuel_t_per_sea_day']):.1f} t per sea day, "
+                   f"{float(d['yearly_fuel_t']):,.0f} t per year "
+                   f"({results.spec.operation.sea_days_per_year:g} sea days)")
+    return out

@@ -42,15 +42,57 @@ class _Strict(BaseModel):
         return data
 
 
+class LegSpec(_Strict):
+    """A leg of a climate route: its length, share of the time at sea (default: by
+    length), wave climate (a built-in name or a climate file, design/climate.py) and its
+    season, and headings (default the climate's; ``reversed_headings``: mirrored, the
+    return leg of headings given for the outbound course)."""
+
+    name: str
+    distance_nm: float = Field(..., gt=0)
+    climate: str = "iacs_north_atlantic"
+    time_share: float | None = Field(None, gt=0)
+    season: str | None = None
+    headings: dict | None = None
+    reversed_headings: bool = False
+    unit_quantities: ClassVar[dict[str, str]] = {"distance": "distance"}
+
+
+class HeavyWeatherSpec(_Strict):
+    """Operator behaviour: above ``hs_above_m`` seas within ``angle_deg`` of the bow are
+    taken at ``angle_deg`` off the bow (the course change costs distance)."""
+
+    hs_above_m: float = Field(..., ge=0)
+    angle_deg: float = Field(30.0, gt=0, lt=90)
+    unit_quantities: ClassVar[dict[str, str]] = {"hs_above": "length"}
+
+
 class RouteSpec(_Strict):
-    """A route: the name of a built-in route, or a histogram given here."""
+    """A route: the name of a built-in route, or a histogram given here (the 1972 model:
+    H13 alone, head seas); or ``legs`` with wave climates (scatter diagrams, headings) in
+    the study's ``spectrum``."""
 
     name: str = "new_york_rotterdam"
     h13_m: list[float] | None = None
     percent: list[float] | None = None
     distance_nm: float | None = Field(default=None, gt=0)
     description: str = ""
+    legs: list[LegSpec] | None = None
+    spectrum: Literal["pierson_moskowitz", "jonswap"] = "jonswap"
+    jonswap_gamma: float = Field(3.3, ge=1, le=10)
+    spreading_s: float | None = Field(None, gt=0, le=100)
+    wind_relation: Literal["pierson_moskowitz_1964_19.5m", "pierson_moskowitz_1964_10m"] = \
+        "pierson_moskowitz_1964_19.5m"
+    heavy_weather: HeavyWeatherSpec | None = None
     unit_quantities: ClassVar[dict[str, str]] = {"h13": "length", "distance": "distance"}
+
+    @model_validator(mode="after")
+    def _one_kind(self):
+        if self.legs is not None and (self.h13_m is not None or self.percent is not None
+                                      or self.distance_nm is not None):
+            raise ValueError("give either legs (with climates) or an H13 histogram "
+                             "(h13, percent, distance_nm), not both")
+        return self
 
 
 class MotionLimitsSpec(_Strict):
@@ -165,7 +207,7 @@ class ShipSpec(_Strict):
         return self.bt if self.bt is not None else self.beam_m / self.draft_m
 
 
-TABLE_NAMES = ("regenerated", "published_sample")
+TABLE_NAMES = ("regenerated", "published_sample", "transfer")
 
 
 class StudyHeader(_Strict):
@@ -239,13 +281,16 @@ def validate(model: type[BaseModel], raw: dict, origin: str):
 def check_table_name(name: str, origin: str) -> None:
     """``seakeeping_table``: a built-in name or a table file (read from the current
     folder, as the model reads it)."""
-    from studies.user_files import check_table_file
+    from studies.user_files import check_input_file, check_table_file
 
     if name in TABLE_NAMES:
         return
     if not Path(name).suffix and "/" not in name:
         raise UserError(f"{origin}: study.seakeeping_table = {name!r} is neither "
                         f"{' nor '.join(map(repr, TABLE_NAMES))} nor a table file")
+    if Path(name).suffix == ".npz":  # a table of transfer functions (tables build --transfer)
+        check_input_file(Path(name), f"{origin}: study.seakeeping_table")
+        return
     check_table_file(Path(name), f"{origin}: study.seakeeping_table")
 
 

@@ -49,6 +49,16 @@ def check_text_file(path: Path, what: str) -> str:
             from None
 
 
+def check_input_file(path: Path, what: str) -> None:
+    """An input file of any kind: present, not a folder, readable."""
+    path = _existing_file(path, what, f"{what} {path}: no such file", "a file")
+    try:
+        with open(path, "rb") as fh:
+            fh.read(1)
+    except OSError as err:
+        raise UserError(f"{what} {path}: cannot read it ({_cause(err)})") from None
+
+
 def check_table_file(path: Path, what: str = "seakeeping table") -> None:
     """A seakeeping table file: present and a netCDF-3 file (``tables build`` output)."""
     path = _existing_file(path, what, f"{what} {path}: no such file", "a table file")
