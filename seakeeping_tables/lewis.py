@@ -54,7 +54,7 @@ from scipy.special import exp1
 __all__ = [
     "lewis_limits", "clip_sigma", "lewis_coefficients", "lewis_contour",
     "infinite_frequency_added_mass", "HeaveSolution", "solve_heave", "heave_coefficients",
-    "build_coefficient_grid", "GRID_FILE",
+    "heave_potential", "grid_log_u", "build_coefficient_grid", "GRID_FILE",
 ]
 
 GRID_FILE = "lewis_coefficients.npz"
@@ -225,6 +225,70 @@ def _lstsq_batched(a, b):
     return np.linalg.solve(r, qtb[..., None])[..., 0]
 
 
+def _contour_terms(a1, a3, theta):
+    """zeta (P,), w, f'(zeta) (S, P) of unit-half-beam Lewis sections a1, a3 (S, 1)."""
+    m_scale = 1.0 / (1 + a1 + a3)
+    zeta = np.exp(1j * theta)
+    w = m_scale * (zeta + a1 / zeta + a3 / zeta**3)
+    fprime = m_scale * (1 - a1 / zeta**2 - 3 * a3 / zeta**4)
+    return zeta, w, fprime
+
+
+def _multipoles(zeta, m_scale, a1, a3, n_multipoles):
+    """Re F_2m = P0 + K Q at contour points zeta (P,) of sections (S, 1, 1): (P, N), (S, P, N);
+    with their zeta-derivatives times zeta (before the division by |f'|)."""
+    m = np.arange(1, n_multipoles + 1)
+    zc = zeta[:, None]
+    p0 = zc ** (-2 * m)
+    q = 1j * m_scale * (zc ** (-(2 * m - 1)) / (2 * m - 1) - a1 * zc ** (-(2 * m + 1)) / (2 * m + 1)
+                        - 3 * a3 * zc ** (-(2 * m + 3)) / (2 * m + 3))
+    dp0 = zc * (-2 * m * zc ** (-2 * m - 1))
+    dq = zc * (1j * m_scale * (-zc ** (-2 * m) + a1 * zc ** (-2 * m - 2)
+                               + 3 * a3 * zc ** (-2 * m - 4)))
+    return p0.real, q.real, dp0.real, dq.real
+
+
+def heave_potential(h0, sigma, u, theta, n_multipoles=16, n_points=40):
+    """The heave radiation potential of unit-half-beam Lewis sections on their contour.
+
+    Sections (S,) of H0 ``h0`` and area coefficient ``sigma`` (in the Lewis range), at
+    K B/2 = ``u`` (U,) (g = 1, B/2 = 1, unit heave amplitude, time factor e^(i omega t)),
+    evaluated at the contour angles ``theta`` (Q,) (0 waterline ... -pi/2 keel): complex
+    (S, U, Q).  The same source-plus-multipole fit as :func:`solve_heave`, for many
+    sections at once; the default truncation (16 multipoles, 40 points) is coarser than the
+    grid's: the potential weights the horizontal-velocity part of the diffraction
+    (:func:`seakeeping_tables.strip_theory.horizontal_diffraction`), where it agrees with
+    the grid's 36 / 90 to 3e-3 of that part's largest value on the sections of a Series 60
+    hull beyond 5 % of its beam (1e-2 on the vanishing end sections, which carry no load).
+    """
+    a1, a3 = lewis_coefficients(np.asarray(h0, float), np.asarray(sigma, float))
+    a1, a3 = a1[:, None], a3[:, None]                                 # (S, 1)
+    u = np.asarray(u, float)
+    k = u[None, :, None]                                              # (1, U, 1)
+    th, wq = _gauss_contour(n_points)
+    zeta, w, fprime = _contour_terms(a1, a3, th)
+    normal = zeta * fprime / np.abs(fprime)
+    ny, nz = normal.real[:, None], normal.imag[:, None]               # (S, 1, P)
+    dl = (wq * np.abs(fprime))[:, None]
+    _, gy, gz = _source_terms(w[:, None, :], k)                       # (S, U, P)
+    m_scale = (1.0 / (1 + a1 + a3))[..., None]
+    _, _, dp0, dq = _multipoles(zeta, m_scale, a1[..., None], a3[..., None], n_multipoles)
+    dcols = (dp0 + k[..., None] * dq[:, None]) / np.abs(fprime)[:, None, :, None]
+    mat = np.concatenate([(gy * ny + gz * nz)[..., None], dcols], axis=-1).astype(complex)
+    rhs = 1j * np.sqrt(u)[None, :, None] * nz                         # omega = sqrt(u)
+    sw = np.sqrt(dl)
+    n_s, n_u = mat.shape[:2]
+    coef = _lstsq_batched((mat * sw[..., None]).reshape(n_s * n_u, *mat.shape[2:]),
+                          np.broadcast_to(rhs * sw, mat.shape[:3]).reshape(n_s * n_u, -1))
+    coef = coef.reshape(n_s, n_u, -1)
+    _, w_eval, _ = _contour_terms(a1, a3, np.asarray(theta, float))
+    g_eval = _source_terms(w_eval[:, None, :], k)[0]                  # (S, U, Q)
+    p0, q, _, _ = _multipoles(np.exp(1j * np.asarray(theta, float)), m_scale,
+                              a1[..., None], a3[..., None], n_multipoles)
+    cols = p0 + k[..., None] * q[:, None]                             # (S, U, Q, N)
+    return coef[..., :1] * g_eval + np.einsum("suqn,sun->suq", cols, coef[..., 1:])
+
+
 # ----------------------------------------------------------------------------- grid
 # Axes: log H0 (0.05 ... 10), s = position of sigma between the Lewis limits (0 ... 1),
 # log u, u = K B/2 (1e-3 ... 30).  Outside: clamped (u -> 0: a33 diverges only
@@ -262,6 +326,11 @@ def _grid_interpolator():
         axes = (np.log(d["h0"]), d["s"], np.log(d["u"]))
         lims = tuple((a[0], a[-1]) for a in axes)
     return RegularGridInterpolator(axes, values, method="linear"), lims
+
+
+def grid_log_u():
+    """log(K B/2) of the shipped grid's nodes (the axis a33 and b33 are linear on)."""
+    return _grid_interpolator()[0].grid[2]
 
 
 def heave_coefficients(beam, draft, sigma, omega, rho, g):

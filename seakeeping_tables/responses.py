@@ -40,6 +40,8 @@ class Settings:
     relative_velocity: str = "keel"          # strip_theory.Response.relative_velocity
     relative_velocity_cutoff: float = 7.0   # sqrt(g / LBP); METHOD: 6-8 is typical
     weight_curve: str = "buoyancy"      # bending moment (strip_theory.weight_curve)
+    # strip_theory.DIFFRACTION: with STF's horizontal-velocity term (nothing in head seas)
+    diffraction: str = "relative_motion_n2"
 
     def as_dict(self):
         return asdict(self)
@@ -77,7 +79,7 @@ def table_responses(hull: StripHull, froude, h13_over_lbp, settings: Settings = 
     lbp, g, rho = hull.lbp, hull.g, hull.rho
     speed = table_froude_speed(froude, lbp, g)
     omega = wave_frequencies(settings, lbp, g)
-    r = head_sea_response(hull, speed, omega, settings.method)
+    r = head_sea_response(hull, speed, omega, settings.method, settings.diffraction)
     h13 = np.atleast_1d(np.asarray(h13_over_lbp, float)) * lbp
     spec = pierson_moskowitz(omega, h13, g)
     var = lambda rao, cut=None: response_variance(rao, omega, spec, cut)  # noqa: E731
@@ -145,7 +147,8 @@ def transfer_functions(hull: StripHull, froude, heading_deg=TRANSFER_HEADINGS_DE
     speed = table_froude_speed(froude, lbp, g)
     omega = wave_frequencies(settings, lbp, g)[transfer_frequency_index(settings)]
     heading = np.atleast_1d(np.asarray(heading_deg, float))
-    r = wave_response(hull, speed, omega[:, None], heading[None, :], settings.method)
+    r = wave_response(hull, speed, omega[:, None], heading[None, :], settings.method,
+                      settings.diffraction)
     per_slope = lbp        # responses per zeta_a / LBP
     sq = lambda v: np.abs(v) ** 2  # noqa: E731
     moment = r.bending_moment(0.0, weight_curve(hull, settings.weight_curve))

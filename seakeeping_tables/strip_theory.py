@@ -44,12 +44,19 @@ seas the Smith effect (Froude-Krylov mean depth); across the waves it adds the t
 variation of the wave, whose waterline value is sin(k b/2 sin mu) / (k b/2 sin mu) (the
 factor of Journee & Adegeest 2003, "Theoretical manual of strip theory program SEAWAY for
 Windows", TU Delft report 1370, for the exciting loads in oblique waves).  STF's
-diffraction carries the wave's horizontal velocity as well (-n2 sin beta); for a heaving
-symmetric section it enters at second order in k b sin mu and is left out, as SEAWAY's
-relative-motion form does.
-    F3 = int e^{-ikx cos mu} E [rho g b - omega we a33 + i omega b33] dx,
-    F5 = -int x e^{-ikx cos mu} E [...] dx
-         + (i U / we) int e^{-ikx cos mu} E [-omega we a33 + i omega b33] dx.
+diffraction (their sectional h_3 through the heave radiation potential psi_3, Haskind's
+relation in the strip) carries the wave's horizontal velocity as well, the -n2 sin beta
+of (i n3 - n2 sin beta).  On a symmetric section it is of first order in
+k b/2 sin^2 mu, like the depth decay kept in E (the transverse variation in E is of second
+order), and at 120 deg it adds a fifth to a quarter to the diffraction force.  ``diffraction="relative_motion_n2"`` (default) keeps it as a second factor
+on the same coefficients, T (:func:`horizontal_diffraction`; zero in head seas):
+    T(x; k, mu, we) = -sin mu int psi_3 e^{kz} n2 sin(k y sin mu) dl / int psi_3 n3 dl,
+the ratio of STF's n2 part to the radiation force's own integral, psi_3 the Lewis
+section's potential at |we|.  ``"relative_motion"`` leaves it out (E alone, as SEAWAY's
+relative-motion form does).
+    F3 = int e^{-ikx cos mu} {E rho g b + (E + T) [- omega we a33 + i omega b33]} dx,
+    F5 = -int x e^{-ikx cos mu} {...} dx
+         + (i U / we) int e^{-ikx cos mu} (E + T) [-omega we a33 + i omega b33] dx.
 ``method="gb"`` uses the Gerritsma & Beukelman (1967) "ordinary" strip theory instead:
 the same sectional force (below) integrated, which drops STF's U B33 / we^2 in A53,
 U^2 B33 / we^2 in B55 and the b33 part of the moment's speed term, and adds -U int x b33
@@ -58,7 +65,7 @@ to C55.
 Sectional force (Korvin-Kroukovsky / Gerritsma-Beukelman relative-motion form), per unit
 length, upward:
     f = -D/Dt (a33 DV) - b33 V - rho g b s,   s = w - E zeta(x),  V = Ds/Dt,
-    D/Dt = i we - U d/dx, so V = i we w + U eta5 - i omega E zeta(x),
+    D/Dt = i we - U d/dx, so V = i we w + U eta5 - i omega (E + T) zeta(x),
     zeta(x) = e^{-ikx cos mu} on the centre line.
 It gives the bending moment and the added resistance.  Bending moment amidships
 M = int_{x0}^{FP} (x - x0) (f + m(x) we^2 w) dx, the derivative term integrated by parts
@@ -77,6 +84,7 @@ negative (the waves push), for omega_e < 0 positive again.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -87,7 +95,12 @@ from . import lewis
 from .irregular_seas import response_variance
 
 __all__ = ["StripHull", "Response", "weight_curve", "wave_response", "head_sea_response",
-           "smith_factor", "section_coefficients", "ZERO_ENCOUNTER_BAND"]
+           "smith_factor", "horizontal_diffraction", "section_coefficients",
+           "ZERO_ENCOUNTER_BAND", "DIFFRACTION"]
+
+# The sectional diffraction (module docstring): the relative-motion form with the Smith
+# mean depth E and STF's horizontal-velocity term T (default), or with E alone.
+DIFFRACTION = ("relative_motion_n2", "relative_motion")
 
 # The band around zero encounter frequency reported by Response.zero_encounter_share,
 # |omega_e| sqrt(LBP / g) below it (see there); and the distance from zero below which a
@@ -214,6 +227,67 @@ def smith_factor(hull: StripHull, k, heading_deg=180.0):
     return np.where(half > 0, integral / np.where(half > 0, half, 1.0), 1.0)
 
 
+@functools.lru_cache(maxsize=16)
+def _potential_lines(h0_bytes, sigma_bytes):
+    """The heave radiation potential of unit-half-beam sections at the Lewis grid's K B/2
+    nodes, on smith_factor's contour points: (S, U, Q); with int psi n3 dl (S, U), the
+    contour's y, z, n2 dl (S, Q) and log u of the nodes.  Cached per hull geometry (the
+    speed and the headings do not enter): a hull's first oblique solve pays for it."""
+    h0, sigma = np.frombuffer(h0_bytes), np.frombuffer(sigma_bytes)
+    log_u = lewis.grid_log_u()
+    theta = -np.pi / 4 * (_GAUSS_T + 1)                         # keel ... waterline
+    phi = lewis.heave_potential(h0, sigma, np.exp(log_u), theta)
+    a1, a3 = (v[:, None] for v in lewis.lewis_coefficients(h0, sigma))
+    zeta = np.exp(1j * theta)
+    fprime = (1 - a1 / zeta**2 - 3 * a3 / zeta**4) / (1 + a1 + a3)
+    w = (zeta + a1 / zeta + a3 / zeta**3) / (1 + a1 + a3)
+    normal = zeta * fprime / np.abs(fprime)                     # into the fluid
+    dl = np.pi / 4 * _GAUSS_W * np.abs(fprime)
+    radiation = np.sum(phi * (normal.imag * dl)[:, None, :], axis=-1)
+    return phi, radiation, w.real, w.imag, normal.real * dl, log_u
+
+
+def horizontal_diffraction(hull: StripHull, k, heading_deg, omega_e):
+    """T(x; k, mu, |we|): STF's horizontal-velocity part of the sectional diffraction,
+    -sin mu int psi_3 e^{kz} n2 sin(k y sin mu) dl / int psi_3 n3 dl (module docstring),
+    as a factor on (-omega we a33 + i omega b33) beside the Smith factor E.
+
+    Salvesen, Tuck & Faltinsen (1970), the diffraction h_3 through the 2-D heave potential
+    psi_3 (Haskind's relation in the strip): the incident wave's normal velocity on the
+    contour is k phi_0 (n3 - i n2 sin mu) e^{kz - iky sin mu}; its n3 part is the
+    relative-motion term with E, its n2 part (even on a symmetric section) is T.  psi_3 at
+    |we| from :func:`seakeeping_tables.lewis.heave_potential`, linear in log(K B/2) between
+    the Lewis grid's nodes like a33 and b33.  ``k``, ``heading_deg`` and ``omega_e``
+    broadcast to a shape; result shape + (S,), complex; zero on zero-beam stations and in
+    head and following seas."""
+    k, heading, we = np.broadcast_arrays(*(np.asarray(v, float) for v in
+                                           (k, heading_deg, omega_e)))
+    out = np.zeros(k.shape + hull.x.shape, complex)
+    sin_mu = np.sin(np.radians(heading))
+    live = (hull.beam > 0) & (hull.draft > 0)
+    if not np.any(np.abs(sin_mu) > 1e-12) or not live.any():
+        return out
+    half = hull.beam[live] / 2
+    phi, radiation, y, z, n2dl, log_axis = _potential_lines(
+        np.ascontiguousarray(half / hull.draft[live]).tobytes(),
+        np.ascontiguousarray(hull.sigma[live]).tobytes())
+    u = np.abs(we)[..., None] ** 2 * half / hull.g
+    log_u = np.clip(np.log(np.maximum(u, 1e-300)), log_axis[0], log_axis[-1])
+    j = np.clip(np.searchsorted(log_axis, log_u) - 1, 0, log_axis.size - 2)
+    t = (log_u - log_axis[j]) / (log_axis[j + 1] - log_axis[j])
+    sec = np.arange(half.size)
+    kb = k[..., None] * half                                    # k B/2 (..., S)
+    ks = (kb * sin_mu[..., None])[..., None]
+    weight = (np.exp(np.maximum(kb[..., None] * z, -600.0)) * np.sin(ks * y) * n2dl)
+    def at(line):
+        return line[sec, j] * (1 - t[..., None]) + line[sec, j + 1] * t[..., None]
+    numerator = -sin_mu[..., None] * np.sum(at(phi) * weight, axis=-1)
+    denominator = at(radiation[..., None])[..., 0]
+    out[..., live] = np.divide(numerator, denominator, out=np.zeros_like(numerator),
+                               where=denominator != 0)
+    return out
+
+
 def section_coefficients(hull: StripHull, omega_e):
     """a33, b33 (..., S) at encounter frequencies omega_e (...,), omega_e >= 0."""
     return lewis.heave_coefficients(hull.beam, hull.draft, hull.sigma,
@@ -239,6 +313,9 @@ class Response:
     a33: np.ndarray = field(repr=False)
     b33: np.ndarray = field(repr=False)
     smith: np.ndarray = field(repr=False)
+    # E + T, the equivalent wave of the hydrodynamic (a33, b33) part of the sectional
+    # force (module docstring), for the signed omega_e; None: E (no horizontal term)
+    smith_dynamic: np.ndarray = field(default=None, repr=False)
 
     @property
     def shape(self):
@@ -289,12 +366,15 @@ class Response:
         raise ValueError(f"unknown relative-velocity definition {definition!r}")
 
     def _relative_velocity_sections(self):
-        """V = Ds/Dt on the strips, hull minus equivalent (section-mean) wave; shape + (S,)."""
+        """V = Ds/Dt on the strips, hull minus the equivalent wave of the hydrodynamic part
+        (E + T); with w and the hydrostatic equivalent wave E zeta; shape + (S,)."""
         xg = self.hull.xg
         w = self.heave[..., None] - xg * self.pitch[..., None]
-        wave = self.smith * np.exp(-1j * self.k_longitudinal[..., None] * xg)
+        incident = np.exp(-1j * self.k_longitudinal[..., None] * xg)
+        wave = self.smith * incident
+        dynamic = wave if self.smith_dynamic is None else self.smith_dynamic * incident
         return (1j * self.omega_e[..., None] * w + self.speed * self.pitch[..., None]
-                - 1j * self.omega[..., None] * wave), w, wave
+                - 1j * self.omega[..., None] * dynamic), w, wave
 
     def bending_moment(self, x0=0.0, mass_per_length=None):
         """Vertical bending moment at x0 (forward of midship; default amidships), N m/m,
@@ -409,32 +489,40 @@ def _impedances(hull: StripHull, u, we, a33, b33, stf):
             -w2 * A53 + 1j * we * B53 + C53, -w2 * (inertia + A55) + 1j * we * B55 + C55)
 
 
-def _exciting_force(hull: StripHull, u, we, om, kx, smith, a33, b33, stf):
+def _exciting_force(hull: StripHull, u, we, om, kx, smith, horizontal, a33, b33, stf):
     """F3, F5: Froude-Krylov plus diffraction of the wave e^{i(we t - kx x)} with orbital
-    frequency ``om``, each strip weighted by the section mean ``smith`` (module
-    docstring)."""
+    frequency ``om``, each strip weighted by the section mean ``smith`` and the diffraction
+    by ``horizontal`` (T) as well, None for none (module docstring)."""
     rho, g, x, wq = hull.rho, hull.g, hull.xg, hull.weights
-    phase = np.exp(-1j * kx[..., None] * x) * smith
+    incident = np.exp(-1j * kx[..., None] * x)
+    phase = incident * smith
     diff = -om[..., None] * we[..., None] * a33 + 1j * om[..., None] * b33
+    speed_part = diff if stf else -om[..., None] * we[..., None] * a33
     sect = phase * (rho * g * hull.beam + diff)
+    moving = phase * speed_part
+    if horizontal is not None:        # added, not folded into E: head seas stay bit for bit
+        sect = sect + incident * horizontal * diff
+        moving = moving + incident * horizontal * speed_part
     f3 = sect @ wq
-    f5 = -(sect @ (wq * x)) + (1j * u / we) * ((phase * (diff if stf else
-                                                         -om[..., None] * we[..., None] * a33))
-                                               @ wq)
+    f5 = -(sect @ (wq * x)) + (1j * u / we) * (moving @ wq)
     return f3, f5
 
 
 def wave_response(hull: StripHull, speed: float, omega, heading_deg=180.0,
-                  method: str = "stf") -> Response:
+                  method: str = "stf", diffraction: str = DIFFRACTION[0]) -> Response:
     """Heave and pitch RAOs at wave frequencies ``omega`` (rad/s) and headings
     ``heading_deg`` (180 head seas ... 0 following seas), which broadcast against each
     other (``omega[:, None]`` and ``headings[None, :]`` for every pair), at ship speed
     ``speed`` (m/s).  One array solve for all of them.
 
     Waves that the ship overtakes (omega_e < 0) are solved at |omega_e| with the wave
-    written at positive frequency, and conjugated back (module docstring)."""
+    written at positive frequency, and conjugated back (module docstring).
+    ``diffraction``: :data:`DIFFRACTION`, with or without STF's horizontal-velocity term
+    (module docstring; the same in head seas)."""
     if method not in ("stf", "gb"):
         raise ValueError(f"unknown strip-theory method {method!r}")
+    if diffraction not in DIFFRACTION:
+        raise ValueError(f"unknown diffraction {diffraction!r}: one of {DIFFRACTION}")
     stf = 1.0 if method == "stf" else 0.0
     u, omega_in, heading, we_signed = _conditions(hull, speed, omega, heading_deg)
     omega = np.broadcast_to(omega_in, heading.shape)
@@ -446,18 +534,28 @@ def wave_response(hull: StripHull, speed: float, omega, heading_deg=180.0,
     kx = s * (k * np.cos(np.radians(heading)))
     a33, b33 = section_coefficients(hull, we)
     smith = smith_factor(hull, omega_in**2 / hull.g, heading)
+    horizontal = None
+    if diffraction == "relative_motion_n2" and np.any(np.abs(np.sin(np.radians(heading)))
+                                                      > 1e-12):
+        # the same for the conjugate wave (its weights are real), psi_3 at |we|
+        horizontal = horizontal_diffraction(hull, k, heading, we)
     z33, z35, z53, z55 = _impedances(hull, u, we, a33, b33, stf)
-    f3, f5 = _exciting_force(hull, u, we, om, kx, smith, a33, b33, stf)
+    f3, f5 = _exciting_force(hull, u, we, om, kx, smith, horizontal, a33, b33, stf)
     det = z33 * z55 - z35 * z53
     heave = (f3 * z55 - z35 * f5) / det
     pitch = (z33 * f5 - z53 * f3) / det
     back = we_signed < 0
+    dynamic = None
+    if horizontal is not None:        # written for the signed omega_e, like the motions
+        dynamic = smith + np.where(back[..., None], horizontal.conj(), horizontal)
     return Response(hull=hull, speed=u, omega=omega, omega_e=we_signed, k=k,
                     heading_deg=heading, heave=np.where(back, heave.conj(), heave),
-                    pitch=np.where(back, pitch.conj(), pitch), a33=a33, b33=b33, smith=smith)
+                    pitch=np.where(back, pitch.conj(), pitch), a33=a33, b33=b33, smith=smith,
+                    smith_dynamic=dynamic)
 
 
-def head_sea_response(hull: StripHull, speed: float, omega, method: str = "stf") -> Response:
+def head_sea_response(hull: StripHull, speed: float, omega, method: str = "stf",
+                      diffraction: str = DIFFRACTION[0]) -> Response:
     """Heave and pitch RAOs in head seas at wave frequencies ``omega`` (rad/s):
     :func:`wave_response` at 180 deg."""
-    return wave_response(hull, speed, omega, 180.0, method)
+    return wave_response(hull, speed, omega, 180.0, method, diffraction)
