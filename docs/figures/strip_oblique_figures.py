@@ -1,6 +1,7 @@
 """Figures and tables of docs/strip_theory_oblique.md (run from the repository root:
-``python docs/figures/strip_oblique_figures.py [--fine]``; capytaine needed for the first
-figure, ``--fine`` meshes it with 5176 panels instead of the test's 1592, about 3 min)."""
+``python docs/figures/strip_oblique_figures.py [--fine] [--capytaine-only]``; capytaine
+needed for the first figure, ``--fine`` meshes it with 5176 panels instead of the test's
+1592, about 3 min)."""
 
 import sys
 from pathlib import Path
@@ -24,6 +25,53 @@ ROOT = OUT.parents[1]
 G = 9.80665
 
 
+def _haskind_weight(hull, k, heads):
+    """Development check (zero speed): STF's whole sectional diffraction integral through
+    the Lewis potential, int psi e^{kz} (n3 cos(k y sin mu) - n2 sin mu sin(k y sin mu)) dl
+    / int psi n3 dl, the weight that replaces E + T on (-omega^2 a33 + i omega b33):
+    (F, H, S)."""
+    from seakeeping_tables import lewis
+    theta, wq = lewis._gauss_contour(40)
+    out = np.ones((k.size, heads.size, hull.x.size), complex)
+    sin_mu = np.sin(np.radians(heads))[None, :, None]
+    for i in np.flatnonzero((hull.beam > 0) & (hull.draft > 0)):
+        half = hull.beam[i] / 2
+        h0, sig = np.array([half / hull.draft[i]]), hull.sigma[i:i + 1]
+        phi = lewis.heave_potential(h0, sig, k * half, theta)[0]            # (F, P)
+        a1, a3 = lewis.lewis_coefficients(h0[0], sig[0])
+        zeta = np.exp(1j * theta)
+        w = (zeta + a1 / zeta + a3 / zeta**3) / (1 + a1 + a3)
+        fp = (1 - a1 / zeta**2 - 3 * a3 / zeta**4) / (1 + a1 + a3)
+        n, dl = zeta * fp / np.abs(fp), wq * np.abs(fp)
+        kb = (k * half)[:, None, None]
+        weight = np.exp(kb * w.imag) * (n.imag * np.cos(kb * sin_mu * w.real)
+                                        - sin_mu * n.real * np.sin(kb * sin_mu * w.real))
+        out[:, :, i] = np.sum(phi[:, None] * weight * dl, -1) / (phi @ (n.imag * dl))[:, None]
+    return out
+
+
+def _force_parts(hull, omega, heads, parts):
+    """|strip theory / capytaine| of the heave force's parts: Froude-Krylov, and the
+    diffraction with E (relative motion), E + T (with STF's horizontal-velocity term) and
+    STF's whole sectional integral; (4, F, H)."""
+    from seakeeping_tables.strip_theory import (horizontal_diffraction, section_coefficients,
+                                                smith_factor)
+    k = omega**2 / G
+    kx = k[:, None] * np.cos(np.radians(heads))[None, :]
+    e = smith_factor(hull, k[:, None], heads[None, :])
+    t = horizontal_diffraction(hull, k[:, None], heads[None, :], omega[:, None])
+    a33, b33 = section_coefficients(hull, omega)
+    coef = (-omega[:, None] ** 2 * a33 + 1j * omega[:, None] * b33)[:, None]
+    incident = np.exp(-1j * kx[..., None] * hull.xg)
+    # strip theory's phase is the wave at the centre of gravity, capytaine's at midship
+    shift = np.exp(-1j * kx * hull.lcg)
+    strip = [e * hull.rho * G * hull.beam, e * coef, (e + t) * coef,
+             _haskind_weight(hull, k, heads) * coef]
+    ref = [parts["Froude_Krylov_force", "Heave"]] + [parts["diffraction_force", "Heave"]] * 3
+    return np.array([np.abs((incident * f) @ hull.weights * shift) / np.abs(r)
+                     for f, r in zip(strip, ref)])
+
+
 def capytaine_figure(fine):
     import importlib.util
     if importlib.util.find_spec("capytaine") is None:
@@ -35,33 +83,50 @@ def capytaine_figure(fine):
                     0.4, 0.3])
     heads = np.array([120.0, 150.0, 180.0])
     size = (101, 21, 6) if fine else (51, 13, 4)
-    omega, heave3d, pitch3d = to.capytaine_raos(lam, heads, size)
+    omega, heave3d, pitch3d, parts = to.capytaine_raos(lam, heads, size, forces=True)
     hull = series60_strip_hull(7.0, 3.0, 0.65, Settings(lbp=100.0))
-    r = wave_response(hull, 0.0, omega[:, None], heads[None, :])
-    heave, pitch = np.abs(r.heave), np.abs(r.pitch) / r.k
     band = (lam >= 0.5) & (lam <= 2.0)
-    print(f"capytaine mesh {size}: median |deviation| over lambda/L 0.5 ... 2")
-    print("| heading | heave | pitch |")
-    for j, mu in enumerate(heads):
-        dh = np.median(np.abs(heave[band, j] / heave3d[band, j] - 1))
-        dp = np.median(np.abs(pitch[band, j] / pitch3d[band, j] - 1))
-        print(f"| {mu:g} | {100 * dh:.1f} % | {100 * dp:.1f} % |")
     fine_w = np.linspace(omega.min(), omega.max(), 400)
     h13 = np.array([2.0, 3.5, 5.0])
     spec = pierson_moskowitz(fine_w[:, None, None], h13)
-    print("RMS in PM seas, strip / capytaine - 1 (H13 on L = 100 m; rows heave, pitch)")
-    for name, ours, ref in (("heave", heave, heave3d), ("pitch", pitch * r.k, pitch3d * r.k)):
-        rms = [np.sqrt(np.trapezoid(PchipInterpolator(omega, v**2, axis=0)(fine_w)[..., None]
-                                    * spec, fine_w, axis=0)) for v in (ours, ref)]
+    for diffraction in ("relative_motion_n2", "relative_motion"):
+        r = wave_response(hull, 0.0, omega[:, None], heads[None, :], diffraction=diffraction)
+        heave, pitch = np.abs(r.heave), np.abs(r.pitch) / r.k
+        print(f"capytaine mesh {size}, diffraction {diffraction}: median |deviation| over "
+              "lambda/L 0.5 ... 2")
+        print("| heading | heave | pitch |")
         for j, mu in enumerate(heads):
-            print(f"| {name} | {mu:g} | " + " | ".join(
-                f"{100 * (a / b - 1):+.1f} %" for a, b in zip(rms[0][j], rms[1][j])) + " |")
+            dh = np.median(np.abs(heave[band, j] / heave3d[band, j] - 1))
+            dp = np.median(np.abs(pitch[band, j] / pitch3d[band, j] - 1))
+            print(f"| {mu:g} | {100 * dh:.1f} % | {100 * dp:.1f} % |")
+        print("RMS in PM seas, strip / capytaine - 1 (H13 on L = 100 m; rows heave, pitch)")
+        for name, ours, ref in (("heave", heave, heave3d),
+                                ("pitch", pitch * r.k, pitch3d * r.k)):
+            rms = [np.sqrt(np.trapezoid(PchipInterpolator(omega, v**2, axis=0)(fine_w)
+                                        [..., None] * spec, fine_w, axis=0))
+                   for v in (ours, ref)]
+            for j, mu in enumerate(heads):
+                print(f"| {name} | {mu:g} | " + " | ".join(
+                    f"{100 * (a / b - 1):+.1f} %" for a, b in zip(rms[0][j], rms[1][j])) + " |")
+    ratios = _force_parts(hull, omega, heads, parts)
+    print("heave force parts, |strip / capytaine|: Froude-Krylov; diffraction with E, "
+          "E + T, STF's whole integral")
+    print("| lambda/L | " + " | ".join(f"{mu:g} deg" for mu in heads) + " |")
+    for i in np.flatnonzero((lam >= 0.5) & (lam <= 2.0)):
+        print(f"| {lam[i]:g} | " + " | ".join(
+            " / ".join(f"{ratios[p, i, j]:.2f}" for p in range(4)) for j in range(heads.size))
+              + " |")
     lam_f = np.linspace(0.3, 3.0, 200)
-    rf = wave_response(hull, 0.0, np.sqrt(2 * np.pi * G / (lam_f * 100.0))[:, None],
-                       heads[None, :])
+    om_f = np.sqrt(2 * np.pi * G / (lam_f * 100.0))[:, None]
+    rf = wave_response(hull, 0.0, om_f, heads[None, :])
+    r0 = wave_response(hull, 0.0, om_f, heads[None, :], diffraction="relative_motion")
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
     for j, mu in enumerate(heads):
         line, = ax[0].plot(lam_f, np.abs(rf.heave[:, j]), label=f"{mu:g} deg strip theory")
+        if mu != 180:
+            ax[0].plot(lam_f, np.abs(r0.heave[:, j]), ":", color=line.get_color(),
+                       label=f"{mu:g} deg without the n2 term")
+            ax[1].plot(lam_f, np.abs(r0.pitch[:, j]) / r0.k[:, j], ":", color=line.get_color())
         ax[0].plot(lam, heave3d[:, j], "o", color=line.get_color(), mfc="none",
                    label=f"{mu:g} deg capytaine")
         ax[1].plot(lam_f, np.abs(rf.pitch[:, j]) / rf.k[:, j], color=line.get_color())
@@ -154,6 +219,7 @@ def heading_figure():
 
 
 if __name__ == "__main__":
-    s175_figure()
-    heading_figure()
+    if "--capytaine-only" not in sys.argv:
+        s175_figure()
+        heading_figure()
     capytaine_figure("--fine" in sys.argv)
