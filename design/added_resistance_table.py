@@ -236,10 +236,12 @@ def _transfer_nodes(method, lb, bt, cb, froude, heading_deg, omega_nondim) -> np
             raw = ar.snnm_regular(omega, mu_[..., None], *(x[..., None] for x in (
                 v, np.full(cb_.shape, lbp), beam, draft, cb_, entrance, run)),
                 kyy_over_lpp=KYY_OVER_LBP)
-        outside = ar.out_of_range("snnm", lpp_over_beam=lb_, beam_over_draft=bt_, cb=cb_,
-                                  froude=v / np.sqrt(G * lbp))
-        outside = np.logical_or.reduce(list(outside.values()))[..., None]
-        out = np.where(outside, np.nan, raw * scale)
+        # hull nodes beyond SNNM's range are kept (the transfer table's L/B nodes 5.5, 7,
+        # 8.5 bracket designs up to SNNM's L/B 8 only through 8.5): they anchor the
+        # interpolation, and designs themselves are checked against the range
+        # (check_hull_range); beyond its Froude range the values are left empty
+        beyond = ar.out_of_range("snnm", froude=v / np.sqrt(G * lbp))["froude"][..., None]
+        out = np.where(beyond, np.nan, raw * scale)
     else:
         x_over_lbp = np.linspace(0.0, 1.0, 201)  # 0 = FP
         out = np.empty((lb.size, bt.size, cb.size, froude.size, heading.size, om.size))
@@ -257,3 +259,21 @@ def _transfer_nodes(method, lb, bt, cb, froude, heading_deg, omega_nondim) -> np
         out[:, :, :, beyond] = np.nan
     out.flags.writeable = False  # shared by the cache
     return out
+
+
+_HULL_KEYS = {"lb": "lpp_over_beam", "bt": "beam_over_draft", "cb": "cb"}
+
+
+def check_hull_range(method: str, box: dict | None) -> None:
+    """A UserError when the designs' hull box (L/B, B/T, CB ranges) leaves the added-
+    resistance method's published range (:data:`design.added_resistance.VALIDITY`)."""
+    if method != "snnm" or not box:
+        return
+    from design.errors import UserError
+
+    for axis, key in _HULL_KEYS.items():
+        lo, hi = ar.VALIDITY["snnm"][key]
+        if axis in box and (box[axis][0] < lo - 1e-9 or box[axis][1] > hi + 1e-9):
+            raise UserError(f"{axis} {box[axis][0]:g} ... {box[axis][1]:g} leaves SNNM's "
+                            f"range ({lo:g} ... {hi:g}); choose another added_resistance "
+                            "method or narrow the design space")

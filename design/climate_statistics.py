@@ -55,19 +55,14 @@ class ClimateStatistics:
 
     def __init__(self, transfer: TransferTable, spectrum: WaveSpectrum = WaveSpectrum(),
                  spreading_s: float | None = None, name: str = ""):
+        transfer = _froude_trimmed(transfer)
         self.transfer, self.spectrum, self.spreading_s = transfer, spectrum, spreading_s
         spread = "" if spreading_s is None else f", cos^{2 * spreading_s:g} spreading"
         label = spectrum.kind + (f" gamma {spectrum.gamma:g}" if spectrum.kind == "jonswap"
                                  else "")
         self.name = name or f"{transfer.name} ({label}{spread})"
-        froude = transfer.axes["froude"]
-        # the Froude nodes where the added resistance is defined everywhere (an added
-        # resistance by a method of limited range leaves the others empty)
-        added = transfer.values[..., transfer.column_index(
-            "added_resistance_1e3_over_rho_g_lbp3")]
-        keep = np.isfinite(added).any(axis=(0, 1, 2, 4, 5))
-        self.froude_index = np.flatnonzero(keep)
-        self.froude = froude[self.froude_index]
+        self.froude_index = np.arange(transfer.axes["froude"].size)
+        self.froude = transfer.axes["froude"]
         self._nodes: dict = {}  # (sea key, hull node, lattice k) -> {quantity: array}
 
     # ------------------------------------------------------------------ ranges
@@ -75,6 +70,10 @@ class ClimateStatistics:
         """The range of an axis of the table (``froude``, ``lb``, ``bt``, ``cb``)."""
         values = self.froude if axis == "froude" else self.transfer.axes[axis]
         return float(values[0]), float(values[-1])
+
+    def axis_range(self, quantity: str, axis: str) -> tuple[float, float]:
+        """The range of an axis (every quantity of the transfer table covers the same)."""
+        return self.common_range(axis)
 
     # ------------------------------------------------------------------ curves
     def froude_curve_set(self, requests, *, hull, h13_m, tp_s, heading_deg,
@@ -200,6 +199,24 @@ class ClimateStatistics:
 
 
 _ADDED = "added_resistance_1e3_over_rho_g_lbp3"
+
+
+def _froude_trimmed(transfer: TransferTable) -> TransferTable:
+    """The table without the Froude nodes where the added resistance is empty at every
+    hull (a method of limited range, SNNM above Fn 0.30): a query on the last node left
+    must not meet an empty neighbour, even with zero weight."""
+    added = transfer.values[..., transfer.column_index(_ADDED)]
+    keep = np.isfinite(added).any(axis=(0, 1, 2, 4, 5))
+    if keep.all():
+        return transfer
+    axes = dict(transfer.axes, froude=transfer.axes["froude"][keep])
+    return TransferTable(transfer.values[:, :, :, keep], axes=axes, omega=transfer.omega,
+                         integration_omega=transfer.integration_omega,
+                         columns=transfer.columns, lwl_over_lbp=transfer.lwl_over_lbp,
+                         relative_velocity_cutoff=transfer.relative_velocity_cutoff,
+                         zero_encounter_band=transfer.zero_encounter_band,
+                         lewis_clipped_stations=transfer.lewis_clipped_stations,
+                         provenance=transfer.provenance, name=transfer.name)
 
 
 # A hull within this fraction of a cell from a node is taken at the node (its statistics

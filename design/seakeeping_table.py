@@ -471,6 +471,9 @@ def multilinear(values: np.ndarray, weights: list[AxisWeights]) -> np.ndarray:
                                 np.stack(columns, axis=1).reshape(-1),
                                 np.arange(0, n * corners + 1, corners)),
                                shape=(n, int(np.prod(lead, dtype=int))))
+    # a corner of zero weight (a query on a node) must not bring in its neighbour's
+    # missing value: 0 * NaN would make the known value at the node NaN
+    matrix.eliminate_zeros()
     table = values.reshape(matrix.shape[1], -1)
     return np.asarray(matrix @ table).reshape(shape + trailing)
 

@@ -13,7 +13,9 @@ Constraints (margins >= 0 hold):
 - ``motion_floor``: the smallest motion-limit margin (design.motion_limits, relative units)
   over the sea states at the speed floor (3.5 kn, or the attainable speed if lower): negative
   when the limits are still exceeded at the floor in some sea state, where the ship sails
-  on at the floor;
+  on at the floor (a climate route: the allowed share of the time,
+  ``Method.max_time_share_limits_exceeded``, less the share in which they are exceeded at
+  the floor or the ship is hove to);
 - ``table_range`` (only when the study does not allow extrapolation): how far inside the
   seakeeping table the design lies, as a fraction of each axis' span (L/B, B/T, CB,
   H13/LBP in every sea state and the Froude numbers of the final speeds); designs beyond
@@ -38,6 +40,7 @@ from design.errors import UserError
 from design.feasibility import violation_texts
 from design.ship_model import Alternatives, ShipModel
 from design.ship_model.result import sea_state_columns
+from design.seakeeping_table import SeakeepingTable
 from design.ship_model.sea_curves import MODEL_QUANTITIES
 from design.units import KN
 from optimisers.objective import economics_and_criterion, fuel_per_round_trip_t
@@ -94,8 +97,9 @@ def table_range_margin(problem: DesignProblem, x: dict, speeds_kn: list) -> np.n
     # sea states along the first axis, designs along the second: numpy's inner loops then
     # run along the designs (along the few sea states they are several times slower)
     lbp = x["lbp_m"]
-    h = problem.route.h13_m[:, None] / lbp
-    parts.append(np.minimum.reduce(inside("h13_over_lbp", h), axis=0))
+    if "h13_over_lbp" in ranges:  # the statistics table's sea axis (a climate has none)
+        h = problem.route.h13_m[:, None] / lbp
+        parts.append(np.minimum.reduce(inside("h13_over_lbp", h), axis=0))
     for v in speeds_kn:
         fn = table_froude_number(np.ascontiguousarray(v.T) * KN, lbp)
         parts.append(np.fmin.reduce(inside("froude", fn), axis=0))  # np.nanmin's reduction
@@ -117,8 +121,9 @@ def _table_ranges(table, quantities) -> dict:
     key = (id(table), quantities)
     if key not in _RANGES:
         _RANGES.clear()  # one table at a time: no growth, no stale ids
+        sea = ("h13_over_lbp",) if isinstance(table, SeakeepingTable) else ()
         _RANGES[key] = {axis: table.common_range(axis, quantities)
-                        for axis in TABLE_AXES + ("h13_over_lbp", "froude")}
+                        for axis in TABLE_AXES + sea + ("froude",)}
     return _RANGES[key]
 
 
@@ -168,8 +173,14 @@ def assemble(problem: DesignProblem, designs: pd.DataFrame, x: dict, ship: xr.Da
         cols[v] = x[v]
     for k in ("lbp_m", "beam_m", "draft_m", "depth_m", "displacement_t"):
         cols.setdefault(k, x[k])
-    for name in ("speed_resistance_only_kn", "speed_with_motions_kn", "binding_limit"):
-        cols.update(sea_state_columns(ship, name))
+    if problem.route.averaging == "distance":  # the 1972 histogram's few sea states
+        for name in ("speed_resistance_only_kn", "speed_with_motions_kn", "binding_limit"):
+            cols.update(sea_state_columns(ship, name))
+    else:  # a climate's hundreds: the shares of the time instead
+        f = problem.route.fraction
+        cols["time_share_motion_limited"] = (values("binding_limit") != "") @ f
+        cols["time_share_at_floor"] = values("limits_violated_at_floor") @ f
+        cols["time_share_hove_to"] = values("time_share_hove_to")
     cols["sea_states_at_floor"] = _row_count(values("limits_violated_at_floor"))
     cols["sea_states_extrapolated"] = _row_count(values("table_extrapolated"))
     for k in ("average_speed_resistance_only_kn", "average_speed_with_motions_kn",

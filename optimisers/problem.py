@@ -85,6 +85,9 @@ class DesignProblem:
     min_average_speed_kn: float | None
     allow_extrapolation: bool
     notes: tuple[str, ...] = field(default=())
+    # a climate route: the sweep runs ``route`` (the climate reduced to a few sea states,
+    # design.climate_route.ClimateRoute.reduced) and checks its best design on this one
+    full_route: Route | None = None
 
     def checked(self) -> DesignProblem:
         """This problem once its bounds are checked (refused, or noted when the study

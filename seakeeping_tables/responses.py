@@ -40,11 +40,10 @@ class Settings:
     relative_velocity: str = "keel"          # strip_theory.Response.relative_velocity
     relative_velocity_cutoff: float = 7.0   # sqrt(g / LBP); METHOD: 6-8 is typical
     weight_curve: str = "buoyancy"      # bending moment (strip_theory.weight_curve)
-    # strip_theory.DIFFRACTION.  Head seas (the statistics table) are the same with either;
-    # the shipped transfer table's oblique headings were built without STF's
-    # horizontal-velocity term, so the table settings keep "relative_motion" until it is
-    # rebuilt with "relative_motion_n2" (wave_response's default; docs/strip_theory_oblique.md)
-    diffraction: str = "relative_motion"
+    # strip_theory.DIFFRACTION: with STF's horizontal-velocity term (wave_response's default;
+    # docs/strip_theory_oblique.md).  Head seas (the statistics table) are the same with
+    # either form; the shipped transfer table is built with it.
+    diffraction: str = "relative_motion_n2"
 
     def as_dict(self):
         return asdict(self)

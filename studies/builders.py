@@ -15,7 +15,8 @@ import numpy as np
 
 from dataclasses import replace
 
-from design.added_resistance_table import transfer_with_added_resistance, with_added_resistance
+from design.added_resistance_table import (check_hull_range, transfer_with_added_resistance,
+                                           with_added_resistance)
 from design.climate import BUILTIN_CLIMATES, headings_from_table, read_climate
 from design.climate_route import ClimateRoute, HeavyWeatherPolicy, Leg
 from design.climate_statistics import ClimateStatistics
@@ -112,6 +113,7 @@ def make_climate_statistics(name, added_resistance, box, route) -> ClimateStatis
     else:
         check_input_file(Path(name), "seakeeping table")
         transfer = TransferTable.load(name)
+    check_hull_range(added_resistance, box)
     transfer = transfer_with_added_resistance(transfer, added_resistance, box)
     return ClimateStatistics(transfer, route.spectrum, route.spreading_s)
 
@@ -145,6 +147,7 @@ def make_method(spec: StudySpec) -> Method:
             spectral_broadness=m.spectral_broadness,
             minimum_speed_ms=m.minimum_speed_kn * KN),
         design_h13_m=m.design_sea_state_h13_m,
+        max_time_share_limits_exceeded=m.max_time_share_limits_exceeded,
         allow_extrapolation=spec.study.allow_extrapolation)
 
 
@@ -171,7 +174,9 @@ def design_problem(spec: DesignStudySpec) -> DesignProblem:
     problem = DesignProblem(
         name=spec.study.name, description=spec.study.description,
         study_record=spec.model_dump(mode="json"), chunk_size=spec.sweep.chunk_size,
-        route=route, table=make_table(spec.study.seakeeping_table,
+        route=route.reduced() if isinstance(route, ClimateRoute) else route,
+        full_route=route if isinstance(route, ClimateRoute) else None,
+        table=make_table(spec.study.seakeeping_table,
                                       spec.method.added_resistance,
                                       hull_box(grids["lb"], grids["bt"], grids["cb"]),
                                       route),

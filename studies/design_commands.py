@@ -61,6 +61,11 @@ def solution(problem, row: pd.Series | None, wall_time_s: float, **extra) -> dic
     if row is not None:
         out["feasible"] = bool(row["feasible"])
         out["violations"] = str(row["violations"])
+        if problem.full_route is not None:  # a climate: shares of the time, no per-state list
+            out["time_shares"] = {k: _number(row[f"time_share_{k}"])
+                                  for k in ("motion_limited", "at_floor", "hove_to")}
+            out.update(extra)
+            return out
         m = problem.route.h13_m.size
         out["sea_states"] = [
             {"h13_m": float(problem.route.h13_m[j]), "fraction": float(problem.route.fraction[j]),
@@ -69,6 +74,39 @@ def solution(problem, row: pd.Series | None, wall_time_s: float, **extra) -> dic
              "binding_limit": str(row[f"binding_limit_s{j}"]) or None} for j in range(m)]
     out.update(extra)
     return out
+
+
+def reduction_check(problem, row: pd.Series | None) -> dict | None:
+    """The climate reduction's error on a design (the sweep's best): its route-averaged
+    speed on the reduced climate the sweep ran and on the full climate
+    (design.climate_route.ClimateRoute.reduced)."""
+    import dataclasses
+
+    from optimisers.evaluate_batch import design_arrays, ship_model
+
+    if row is None:
+        return None
+    design = pd.DataFrame({v: [float(row[v])] for v in problem.variable_names})
+    x = design_arrays(problem, design)
+    speeds = {}
+    for label, route in (("reduced", problem.route), ("full", problem.full_route)):
+        ds = ship_model(dataclasses.replace(problem, route=route), x, traditional=False)
+        speeds[label] = (float(ds["average_speed_with_motions_kn"].values[0]),
+                         int(route.h13_m.size))
+    (v_red, n_red), (v_full, n_full) = speeds["reduced"], speeds["full"]
+    return {"method": problem.route.reduction, "sea_states_reduced": n_red,
+            "sea_states_full": n_full, "average_speed_reduced_kn": v_red,
+            "average_speed_full_kn": v_full,
+            "relative_error_percent": 100.0 * (v_red - v_full) / v_full}
+
+
+def reduction_note(check: dict | None) -> str:
+    if check is None:
+        return "climate reduction: no feasible design to check it on"
+    return (f"climate reduction ({check['method']}): the best design's average speed is "
+            f"{check['average_speed_reduced_kn']:.3f} kn on {check['sea_states_reduced']} sea "
+            f"states against {check['average_speed_full_kn']:.3f} kn on the full climate's "
+            f"{check['sea_states_full']} ({check['relative_error_percent']:+.3f} %)")
 
 
 def at_sea(problem, row: pd.Series | None) -> pd.Series | None:
@@ -396,6 +434,9 @@ def sweep(study: Path, out_path: Path | None, chunk_size: int | None, json_path:
             infeasible_because=reasons)
         notes += _solution_notes(problem, block, f"{PASSES[traditional]} optimum", miss)
     sea, trad = results[False], results[True]
+    if problem.full_route is not None:
+        sea["climate_reduction"] = reduction_check(problem, blocks[False][0])
+        notes.append(reduction_note(sea["climate_reduction"]))
     trad_sea = solution(problem, at_sea(problem, blocks[True][0]), 0.0)
     payload = {**sea, "study": problem.name, "method": "grid", "seakeeping": sea,
                "traditional": trad, "traditional_at_sea": trad_sea,
@@ -423,7 +464,10 @@ def _run_pass(problem, study, path, chunk_size, restart, progress, traditional, 
                 "program_version": _version(),
                 "sea_state_h13_m": [float(h) for h in problem.route.h13_m],
                 "sea_state_fraction": [float(f) for f in problem.route.fraction],
-                "columns": "..._s{j}: sea state j of sea_state_h13_m",
+                "route_averaging": problem.route.averaging,
+                "columns": ("..._s{j}: sea state j of sea_state_h13_m"
+                            if problem.full_route is None else
+                            "time_share_*: shares of the time at sea (a climate route)"),
                 "criterion": f"{problem.criterion_key} [{problem.criterion_unit}]",
                 "margin_units": _margin_units()}
     try:
@@ -540,6 +584,10 @@ def _casadi_solver():
     def solve(problem, traditional):
         from optimisers.evaluate_batch import evaluate_batch
 
+        if problem.full_route is not None:
+            raise UserError("the CasADi optimiser runs the head-sea H13 histograms of the "
+                            "1972 model; a route of wave climates ([[route.legs]]) is "
+                            "searched with --method grid")
         result = dict(casadi_optimise(problem, traditional=traditional))
         design = result.get("design") or {}
         missing = [v for v in problem.variable_names if v not in design]

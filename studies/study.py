@@ -135,6 +135,9 @@ class MethodSpec(_Strict):
     # seakeeping table's own (Gerritsma & Beukelman on our strip theory; the 1972 method),
     # or the table's plus the short-wave reflection of the waterline (Faltinsen et al. 1980)
     added_resistance: Literal["snnm", "table", "table_with_reflection"] = "snnm"
+    # a route of wave climates: the largest share of the time the motion limits may be
+    # exceeded at the speed floor (or the ship hove to) for a design to be feasible
+    max_time_share_limits_exceeded: float = Field(0.01, ge=0, le=1)
     installed_power_rule: InstalledPowerRule = InstalledPowerRule()
     motion_limits: MotionLimitsSpec = MotionLimitsSpec()
     unit_quantities: ClassVar[dict[str, str]] = {"design_sea_state_h13": "length",

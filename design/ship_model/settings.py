@@ -69,6 +69,10 @@ class Method:
     # resistance or motion limits.  The propeller is selected at that calm-water point.
     traditional: bool = False
     traditional_power_margin: float = 0.25
+    # a climate route (time shares): the largest share of the time at sea in which the
+    # motion limits may be exceeded even at the speed floor, or the ship hove to, for a
+    # design to be feasible (the 1972 histogram: in no sea state)
+    max_time_share_limits_exceeded: float = 0.01
 
     def service_power_w(self, installed_power_w):
         """The power the propeller is designed for and the engine gives at sea."""

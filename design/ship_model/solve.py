@@ -191,6 +191,12 @@ class ShipModel:
             motion_floor = np.where(failed, np.nan, np.nanmin(
                 np.where(np.isnan(floor_margin), np.inf, floor_margin), axis=1))
         motion_floor = np.where(np.isinf(motion_floor), np.nan, motion_floor)
+        if self.route.averaging == "time":
+            # a climate holds seas no ship rides at full limits: the limits may be exceeded
+            # at the floor (or the ship hove to) for at most a share of the time
+            at_floor = ((violated | self._hove_to) * f).sum(axis=1)
+            motion_floor = np.where(failed, np.nan,
+                                    self.method.max_time_share_limits_exceeded - at_floor)
         per_design = {
             "failed": failed, "failure": self._failure_reasons(design, failed),
             "average_speed_resistance_only_kn": avg_power / KN,
