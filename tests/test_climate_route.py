@@ -1,0 +1,300 @@
+"""Routes of wave climates in the ship model (issue 12): the route's sea states and shares,
+operator behaviour, the climate reduction, the statistics from the transfer table, the
+directional wind, the ship model's physics on a climate, and bad climate files refused.
+
+The transfer table here is a small one built in the test (four hulls around the 1972
+ships' form, four Froude numbers, every 30 deg), so that nothing needs the shipped file."""
+
+import dataclasses
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from design.climate import HeadingDistribution, iacs_north_atlantic
+from design.climate_route import ClimateRoute, HeavyWeatherPolicy, Leg
+from design.climate_statistics import LBP_LATTICE_RATIO, ClimateStatistics
+from design.environment import builtin_routes
+from design.resistance import wind_resistance, wind_resistance_at_angle
+from design.spectra import WaveSpectrum
+from design.transfer_table import TransferTable
+from design.units import NAUTICAL_MILE
+from seakeeping_tables.build import GridSettings, build_transfer
+
+JONSWAP = WaveSpectrum("jonswap")
+NM3400 = 3400 * NAUTICAL_MILE
+
+
+@pytest.fixture(scope="module")
+def transfer(tmp_path_factory):
+    grid = GridSettings(lb=(6.5, 7.5), bt=(2.5, 3.5), cb=(0.6, 0.7),
+                        froude=(0.0, 0.1, 0.2, 0.3))
+    path = tmp_path_factory.mktemp("transfer") / "t.npz"
+    build_transfer(grid, workers=2, progress=False).save(path)
+    return TransferTable.load(path)
+
+
+def _route(**kwargs):
+    c = iacs_north_atlantic()
+    legs = (Leg("east", NM3400, c), Leg("west", NM3400, c, reversed_headings=True))
+    return ClimateRoute("na", legs, JONSWAP, **kwargs)
+
+
+# ---------------------------------------------------------------- the route's sea states
+def test_the_1972_histogram_is_head_seas_by_distance():
+    r = builtin_routes()["new_york_rotterdam"]
+    assert r.averaging == "distance"
+    assert np.all(r.heading_deg == 180.0) and np.all(np.isnan(r.tp_s))
+    assert np.all(r.wind_angle_rad == 0.0) and np.all(r.course_factor == 1.0)
+    design = r.design_sea_state()
+    assert design["h13_m"] == r.h13_m[np.argmax(r.fraction)]
+
+
+def test_climate_route_shares_add_up_and_follow_the_legs():
+    r = _route()
+    assert r.averaging == "time"
+    assert r.fraction.sum() == pytest.approx(1.0, abs=1e-12)
+    # two legs of equal length: half the time each; the IACS cells times 7 folded headings
+    for k in range(2):
+        assert r.fraction[r.leg_index == k].sum() == pytest.approx(0.5, abs=1e-12)
+    cells = int((iacs_north_atlantic().annual_frequency > 0).sum())
+    assert r.h13_m.size == 2 * cells * 7
+    # all headings equally probable: 0 and 180 once, the others from both sides
+    east = r.leg_index == 0
+    share = {h: r.fraction[east & (r.heading_deg == h)].sum() for h in np.unique(r.heading_deg)}
+    assert share[0.0] == pytest.approx(0.5 / 12) and share[90.0] == pytest.approx(1.0 / 12)
+    assert r.distance_m == pytest.approx(NM3400)
+
+
+def test_reversed_headings_mirror_the_climate():
+    c = dataclasses.replace(iacs_north_atlantic(), headings=HeadingDistribution.given(
+        [150.0, 180.0], [0.25, 0.75]))
+    r = ClimateRoute("x", (Leg("out", NM3400, c), Leg("back", NM3400, c, reversed_headings=True)))
+    back = r.leg_index == 1
+    assert set(np.unique(r.heading_deg[back])) == {0.0, 30.0}
+    assert r.fraction[back & (r.heading_deg == 0.0)].sum() == pytest.approx(0.5 * 0.75)
+
+
+def test_heavy_weather_policy_turns_off_the_bow_and_costs_distance():
+    policy = HeavyWeatherPolicy(hs_above_m=6.0, angle_deg=30.0)
+    plain, turned = _route(), _route(policy=policy)
+    np.testing.assert_allclose(plain.fraction, turned.fraction)
+    heavy_bow = (plain.h13_m > 6.0) & (plain.heading_deg > 150.0)
+    assert np.all(turned.heading_deg[heavy_bow] == 150.0)
+    np.testing.assert_allclose(turned.course_factor[heavy_bow],
+                               np.cos(np.radians(plain.heading_deg[heavy_bow] - 150.0)))
+    rest = ~heavy_bow
+    assert np.all(turned.heading_deg[rest] == plain.heading_deg[rest])
+    assert np.all(turned.course_factor[rest] == 1.0)
+
+
+def test_reduction_keeps_each_row_at_its_mean_period():
+    full = _route()
+    reduced = full.reduced()
+    assert reduced.h13_m.size == 2 * 17 * 7
+    for leg in range(2):
+        for hs in np.unique(full.h13_m):
+            for h in (0.0, 90.0, 180.0):
+                f = (full.leg_index == leg) & (full.h13_m == hs) & (full.heading_deg == h)
+                r = (reduced.leg_index == leg) & (reduced.h13_m == hs) & (reduced.heading_deg == h)
+                assert reduced.fraction[r].sum() == pytest.approx(full.fraction[f].sum())
+                assert r.sum() == 1
+                # the row's mean Tz, as a peak period of the spectrum
+                c = iacs_north_atlantic()
+                row = c.annual_frequency[c.hs_m == hs][0]
+                tz = np.sum(row * c.period_s) / row.sum()
+                assert reduced.tp_s[r][0] == pytest.approx(JONSWAP.peak_period(tz, "tz"))
+
+
+# ---------------------------------------------------------------- statistics
+class _Hull:
+    def __init__(self, lb, bt, cb, lbp):
+        self.lb, self.bt, self.cb, self.lbp = (np.atleast_1d(np.asarray(v, float))
+                                               for v in (lb, bt, cb, lbp))
+
+
+def _exact(transfer, hull, hs, tp, heading, quantity, station=None):
+    """The transfer table's own statistics at the hull and its LBP: (K, F)."""
+    s = transfer.statistics(lb=hull.lb[0], bt=hull.bt[0], cb=hull.cb[0],
+                            froude=transfer.axes["froude"][:, None],
+                            heading_deg=np.asarray(heading)[None, :], lbp_m=hull.lbp[0],
+                            hs_m=hs, tp_s=tp, spectrum=JONSWAP)
+    v = s.values[quantity]
+    if station is not None:
+        v = v[..., s.stations[quantity].index(station)]
+    # (F, K, K): the sea state of each heading is the diagonal
+    return np.stack([v[:, k, k] for k in range(len(hs))])
+
+
+@pytest.mark.parametrize("lb, bt, cb, lbp, tolerance", [
+    (6.5, 3.5, 0.7, LBP_LATTICE_RATIO ** 250, 1e-9),     # a node, a lattice length: exact
+    (7.1, 2.8, 0.64, LBP_LATTICE_RATIO ** 253, 1e-9),    # between hull nodes: still exact
+    (7.1, 2.8, 0.64, 148.3, 5e-4),                       # between lattice lengths: 0.05 %
+])
+def test_statistics_are_the_transfer_tables_own(transfer, lb, bt, cb, lbp, tolerance):
+    hull = _Hull(lb, bt, cb, lbp)
+    hs = np.array([2.5, 5.5, 9.5])
+    tp = np.array([9.0, 11.5, 13.0])
+    heading = np.array([180.0, 120.0, 30.0])
+    stats = ClimateStatistics(transfer, JONSWAP)
+    curves = stats.froude_curve_set(
+        [("relative_motion_rms_over_lbp", 1), ("acceleration_rms_over_g", 15),
+         ("added_resistance_1e3_over_rho_g_lbp3", None)],
+        hull=hull, h13_m=hs, tp_s=tp, heading_deg=heading)
+    for c, (q, st) in zip(curves, (("relative_motion_rms_over_lbp", 1),
+                                   ("acceleration_rms_over_g", 15),
+                                   ("added_resistance_1e3_over_rho_g_lbp3", None))):
+        exact = _exact(transfer, hull, hs, tp, heading, q, st)
+        scale = np.abs(exact).max()
+        # the variances (and the mean resistance) are interpolated: compare those
+        ours = c.values[0] if q.startswith("added") else c.values[0] ** 2
+        ref = exact if q.startswith("added") else exact ** 2
+        scale = np.abs(ref).max()
+        assert np.abs(ours - ref).max() <= tolerance * scale, q
+
+
+# ---------------------------------------------------------------- wind
+def test_directional_wind_is_the_1972_formula_ahead_and_smaller_abeam_and_astern():
+    v, u, b = 9.0, 15.0, 23.0
+    head = wind_resistance_at_angle(v, u, 0.0, b, 0.00435, lateral_over_frontal_area=7.0)
+    assert head == wind_resistance(v, u, b, 0.00435)
+    angles = np.radians([0.0, 45.0, 90.0, 135.0, 180.0])
+    r = wind_resistance_at_angle(v, u, angles, b, 0.00435, lateral_over_frontal_area=7.0)
+    assert np.all(np.diff(r) < 0)  # the wind turning aft pushes less, then pushes
+    assert r[-1] < 0  # a following wind faster than the ship pushes it
+    # port and starboard alike
+    assert wind_resistance_at_angle(v, u, -0.7, b, 0.00435) == pytest.approx(
+        wind_resistance_at_angle(v, u, 0.7, b, 0.00435))
+
+
+# ---------------------------------------------------------------- the ship model
+@pytest.fixture(scope="module")
+def ships(transfer):
+    """The 1972 ships A and B (their installed powers from the rule) on the climate."""
+    from design.ship_model import Alternatives, ShipModel
+    from studies.builders import make_engine, make_method
+    from studies.evaluate import installed_power, make_hulls
+    from studies.study import load_study
+    from conftest import ROOT
+
+    spec = load_study(ROOT / "studies" / "chryssostomidis_1972.toml")
+    hull = make_hulls(spec, [])
+    method = make_method(spec)
+    power, _ = installed_power(spec, hull, method.allowances)
+
+    def run(route, **changes):
+        m = dataclasses.replace(method, **changes)
+        model = ShipModel(Alternatives(hull, power), route, ClimateStatistics(
+            transfer, route.spectrum), make_engine(spec, power), m)
+        return model.evaluate(detail=True)
+
+    return run
+
+
+def _by_heading(ds, name="speed_with_motions_kn"):
+    v, f, h = ds[name].values, ds["fraction"].values, ds["heading_deg"].values
+    return {float(x): (v[:, h == x] * f[h == x]).sum(axis=1) / f[h == x].sum()
+            for x in np.unique(h)}
+
+
+def test_following_and_beam_seas_cost_less_speed_than_head_seas(ships):
+    ds = ships(_route())
+    assert not ds["failed"].values.any()
+    speed = _by_heading(ds)
+    for ship in range(2):
+        assert speed[0.0][ship] > speed[120.0][ship] > speed[180.0][ship]
+        assert speed[90.0][ship] > speed[150.0][ship]
+    # the route average is the time-weighted speed made good
+    v, f = ds["speed_with_motions_kn"].values, ds["fraction"].values
+    np.testing.assert_allclose(ds["average_speed_with_motions_kn"].values, v @ f, rtol=1e-12)
+
+
+def test_head_seas_only_is_the_slowest_climate(ships):
+    c = dataclasses.replace(iacs_north_atlantic(), headings=HeadingDistribution.head_seas())
+    head = ships(ClimateRoute("head", (Leg("east", NM3400, c),), JONSWAP))
+    every = ships(_route())
+    assert np.all(head["average_speed_with_motions_kn"].values
+                  < every["average_speed_with_motions_kn"].values)
+
+
+def test_heavy_weather_policy_trades_speed_through_the_water_for_distance(ships):
+    plain = ships(_route())
+    turned = ships(_route(policy=HeavyWeatherPolicy(hs_above_m=5.0, angle_deg=35.0)))
+    changed = turned["course_factor"].values < 1.0
+    v_plain = plain["speed_with_motions_kn"].values[:, changed]
+    v_turned = turned["speed_with_motions_kn"].values[:, changed]
+    # in the heaviest seas the ship goes faster with the seas off the bow than head on
+    # (the motion limits bind less); in moderate ones bow seas may cost a little more
+    heavy = turned["h13_m"].values[changed] >= 9.0
+    w = turned["fraction"].values[changed][heavy]
+    assert np.all(v_turned[:, heavy] @ w > v_plain[:, heavy] @ w)
+    made_good = v_turned * turned["course_factor"].values[changed]
+    f = turned["fraction"].values
+    total = (turned["speed_with_motions_kn"].values * turned["course_factor"].values) @ f
+    np.testing.assert_allclose(turned["average_speed_with_motions_kn"].values, total,
+                               rtol=1e-12)
+    assert np.any(made_good < v_turned)
+
+
+def test_hove_to_sea_states_make_no_way(ships):
+    ds = ships(_route())
+    hove = ds["hove_to"].values
+    assert np.all(ds["speed_with_motions_kn"].values[hove] == 0.0)
+    f = ds["fraction"].values
+    np.testing.assert_allclose(ds["time_share_hove_to"].values, hove @ f)
+    # there is no operating point there: its detail figures are NaN, not numbers
+    assert np.all(np.isnan(ds["rpm_with_motions"].values[hove]))
+
+
+def test_climate_floor_margin_is_the_allowed_share_less_the_share_exceeded(ships):
+    ds = ships(_route(), max_time_share_limits_exceeded=0.02)
+    exceeded = (ds["limits_violated_at_floor"].values | ds["hove_to"].values) \
+        @ ds["fraction"].values
+    np.testing.assert_allclose(ds["motion_floor_margin"].values, 0.02 - exceeded)
+
+
+# ---------------------------------------------------------------- bad climate files
+CLIMATE = """name = "bad"
+hs_m = [1.0, 3.0]
+tz_s = [6.0, 8.0]
+frequency = [[0.3, 0.2], {row}]
+"""
+
+
+@pytest.mark.parametrize("row, words", [
+    ("[-0.1, 0.6]", ("row Hs 3 m, column Tz 6 s", "negative")),
+    ('["x", 0.6]', ("row Hs 3 m, column Tz 6 s", "not a number")),
+])
+def test_bad_climate_file_refused_by_the_command(tmp_path, row, words):
+    from conftest import ROOT
+
+    climate = tmp_path / "climate.toml"
+    climate.write_text(CLIMATE.format(row=row))
+    study = tmp_path / "study.toml"
+    text = (ROOT / "studies" / "chryssostomidis_1972.toml").read_text()
+    text += f"""
+[variants.mine.route]
+name = "mine"
+[[variants.mine.route.legs]]
+name = "out"
+distance_nm = 3000
+climate = "{climate}"
+"""
+    study.write_text(text)
+    proc = subprocess.run([sys.executable, "-m", "studies.cli", "evaluate", str(study),
+                           "--variant", "mine"], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in proc.stderr
+    assert all(w in lines[0] for w in words), lines[0]
+
+
+def test_climate_without_a_period_axis_but_with_columns_refused(tmp_path):
+    from design.climate import read_climate
+    from design.errors import UserError
+
+    path = tmp_path / "c.toml"
+    path.write_text('hs_m = [1.0, 3.0]\nfrequency = [[0.3, 0.2], [0.4, 0.1]]\n')
+    with pytest.raises(UserError, match="missing axis tz_s or tp_s"):
+        read_climate(path)
