@@ -44,6 +44,11 @@ __all__ = ["Leg", "HeavyWeatherPolicy", "ClimateRoute"]
 # The wind of a sea state: the 1972 relation (a fully developed sea, wind at 19.5 m), the
 # height the 1972 wind-resistance coefficient belongs to (design.resistance.wind_resistance).
 DEFAULT_WIND_RELATION = "pierson_moskowitz_1964_19.5m"
+# The climate reduction for sweeps (ClimateRoute.reduced): the period distribution of each
+# Hs class in two parts of equal probability.  On the best design of
+# studies/ny_rotterdam_liner_north_atlantic.toml the average speed is 0.12 % above the full
+# climate's with two parts (476 sea states for 2,758), 0.49 % with one (the row's mean).
+REDUCED_PERIODS_PER_CLASS = 2
 
 
 @dataclass(frozen=True)
@@ -107,6 +112,9 @@ class ClimateRoute:
     wind_relation: str = DEFAULT_WIND_RELATION
     description: str = ""
     reduction: str = ""  # how the sea states were reduced ("" : the full climate)
+    # (Hs, Tp, wind) of the design sea state when it is not this route's own most frequent
+    # cell (a reduced route keeps the full climate's: the propeller is the same)
+    design_cell: tuple | None = None
     averaging = "time"
 
     def __post_init__(self):
@@ -193,6 +201,8 @@ class ClimateRoute:
                 "wind_angle_rad": 0.0}
 
     def _design_cell(self, h13_m):
+        if h13_m is None and self.design_cell is not None:
+            return self.design_cell
         s = self._states
         key = np.round(np.stack([s["h13_m"], s["tp_s"]], axis=1), 9)
         cells, index = np.unique(key, axis=0, return_inverse=True)
@@ -208,32 +218,48 @@ class ClimateRoute:
         return hs, float(s["tp_s"][first]), wind
 
     # ---------------------------------------------------------------- reduction
-    def reduced(self) -> "ClimateRoute":
-        """The route with each leg's scatter diagram collapsed along the period axis.
+    def reduced(self, periods_per_class: int = REDUCED_PERIODS_PER_CLASS) -> "ClimateRoute":
+        """The route with each leg's scatter diagram reduced along the period axis.
 
-        Method: every (leg, Hs class, heading) keeps one sea state, at the Hs class and the
-        frequency-weighted mean period of its row (Tz or Tp as the climate gives it), with
-        the row's whole frequency.  The speed loss depends on Hs far more than on the period
-        within a row, and headings are kept whole (they decide between head and following
-        seas); the IACS North Atlantic's 197 cells x 7 headings become 17 x 7.  The error
-        this makes on route-averaged speeds is measured against the full climate
-        (``seadesign sweep`` reports it for the best design; tests/test_climate_route.py)."""
+        Method: every (leg, Hs class, heading) keeps ``periods_per_class`` sea states: the
+        row's period distribution is cut into that many parts of equal probability (the
+        cells split where a cut falls inside one) and each part is represented by its
+        mean period (Tz or Tp as the climate gives it) with its frequency.  The speed loss
+        depends on Hs far more than on the period within a row, and headings are kept
+        whole (they decide between head and following seas): the IACS North Atlantic's
+        197 cells x 7 headings become 17 x 2 x 7.  The error this makes on route-averaged
+        speeds is measured against the full climate (``seadesign sweep`` reports it for
+        the best design)."""
         legs = []
         for leg in self.legs:
             c = leg.climate
             if c.period_s is None:
                 legs.append(leg)
                 continue
-            frequency = c.frequency  # (P, H, T)
-            row = frequency.sum(axis=-1)
-            mean = np.divide((frequency * c.period_s).sum(axis=-1), row,
-                             out=np.full(row.shape, np.nan), where=row > 0)
-            # one period class per Hs row: a diagonal table on the union of the rows' means
+            mean, share = _period_quantiles(c.frequency, c.period_s, periods_per_class)
             periods = np.unique(mean[np.isfinite(mean)])
-            table = np.zeros(frequency.shape[:2] + (periods.size,))
-            p, h = np.nonzero(row > 0)
-            table[p, h, np.searchsorted(periods, mean[p, h])] = row[p, h]
+            table = np.zeros(c.frequency.shape[:2] + (periods.size,))
+            p, h, q = np.nonzero(share > 0)
+            np.add.at(table, (p, h, np.searchsorted(periods, mean[p, h, q])), share[p, h, q])
             legs.append(replace(leg, climate=replace(c, period_s=periods, frequency=table)))
-        return replace(self, legs=tuple(legs),
-                       reduction="scatter diagram collapsed to the mean period of each Hs "
-                                 "class (every heading kept)")
+        return replace(self, legs=tuple(legs), design_cell=self._design_cell(None),
+                       reduction=f"{periods_per_class} periods of equal probability per Hs "
+                                 "class, each its mean (every heading kept)")
+
+
+def _period_quantiles(frequency, period_s, n):
+    """Per (season, Hs row) of ``frequency`` (P, H, T): the mean period (P, H, n) of each
+    of ``n`` parts of equal probability of the row, and each part's frequency (P, H, n)."""
+    row = frequency.sum(axis=-1, keepdims=True)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        upper = np.cumsum(frequency, axis=-1) / row               # each cell's share span
+    lower = upper - frequency / np.where(row > 0, row, 1.0)
+    cuts = np.arange(n + 1) / n
+    # the overlap of each cell's span with each part: (P, H, n, T)
+    overlap = np.clip(np.minimum(upper[..., None, :], cuts[1:, None])
+                      - np.maximum(lower[..., None, :], cuts[:-1, None]), 0.0, None)
+    overlap = np.where(row[..., None] > 0, overlap, 0.0)
+    part = overlap.sum(axis=-1)                                  # (P, H, n): 1/n each
+    mean = np.divide((overlap * period_s).sum(axis=-1), part,
+                     out=np.full(part.shape, np.nan), where=part > 0)
+    return mean, part * row

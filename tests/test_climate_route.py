@@ -89,22 +89,27 @@ def test_heavy_weather_policy_turns_off_the_bow_and_costs_distance():
     assert np.all(turned.course_factor[rest] == 1.0)
 
 
-def test_reduction_keeps_each_row_at_its_mean_period():
+@pytest.mark.parametrize("parts", [1, 2, 3])
+def test_reduction_keeps_each_rows_probability_and_mean_period(parts):
     full = _route()
-    reduced = full.reduced()
-    assert reduced.h13_m.size == 2 * 17 * 7
+    reduced = full.reduced(parts)
+    c = iacs_north_atlantic()
+    ratio = JONSWAP.peak_period(1.0, "tz")
     for leg in range(2):
         for hs in np.unique(full.h13_m):
             for h in (0.0, 90.0, 180.0):
                 f = (full.leg_index == leg) & (full.h13_m == hs) & (full.heading_deg == h)
                 r = (reduced.leg_index == leg) & (reduced.h13_m == hs) & (reduced.heading_deg == h)
                 assert reduced.fraction[r].sum() == pytest.approx(full.fraction[f].sum())
-                assert r.sum() == 1
-                # the row's mean Tz, as a peak period of the spectrum
-                c = iacs_north_atlantic()
+                assert 1 <= r.sum() <= parts
+                # the parts' mean period is the row's (Tz, as the spectrum's peak period)
                 row = c.annual_frequency[c.hs_m == hs][0]
                 tz = np.sum(row * c.period_s) / row.sum()
-                assert reduced.tp_s[r][0] == pytest.approx(JONSWAP.peak_period(tz, "tz"))
+                mean = np.sum(reduced.tp_s[r] * reduced.fraction[r]) / reduced.fraction[r].sum()
+                assert mean == pytest.approx(ratio * tz, rel=1e-12)
+    assert reduced.h13_m.size <= 2 * 17 * 7 * parts
+    # the propeller's design sea state is the full climate's
+    assert reduced.design_sea_state() == full.design_sea_state()
 
 
 # ---------------------------------------------------------------- statistics
