@@ -297,7 +297,8 @@ class TransferTable:
         omega_e = encounter_frequency(omega, speed, heading_rad, g=1.0)  # Q, G
         # the spline may overshoot below zero next to a squared modulus that vanishes (the
         # added resistance is left as interpolated: held at its sign, it comes out biased
-        # where the radiated power is cut at zero, 0.85 % instead of 0.6 % at worst)
+        # where the radiated power is cut at zero, the statistics table recovered within
+        # 0.44 % instead of 0.35 % at worst)
         fine = np.where(self._signed, fine, np.maximum(fine, 0.0))
         # non-dimensional sea states (g = 1, LBP = 1): (lbp's shape), K, G
         density = sea.density(omega, lbp[..., None, None])

@@ -26,8 +26,9 @@ import numpy as np
 import xarray as xr
 
 from .responses import (LWL_OVER_LBP, STATION_ACC, STATION_REL, TRANSFER_COLUMNS,
-                        TRANSFER_HEADINGS_DEG, Settings, series60_strip_hull, table_responses,
-                        transfer_frequency_index, transfer_functions, wave_frequencies)
+                        TRANSFER_HEADINGS_DEG, TRANSFER_RESONANCE_BAND, Settings,
+                        series60_strip_hull, table_responses, transfer_frequency_index,
+                        transfer_functions, wave_frequencies)
 from .strip_theory import ZERO_ENCOUNTER_BAND
 
 __all__ = ["GridSettings", "DEFAULT_GRID", "hull_dataset", "build_table", "GENERATOR",
@@ -225,10 +226,12 @@ def build_transfer(settings: GridSettings = TRANSFER_GRID, workers: int | None =
     record["settings"].pop("h13_over_lbp")
     record["source"] = record["source"].replace("in head seas", "at any heading").replace(
         ", Pierson-Moskowitz spectrum", "")
-    record["frequencies"] = ("stored at every second node of the build grid below 6 "
-                             "sqrt(g / LBP) and every node above; statistics integrated on "
-                             "the whole grid, the stored values interpolated onto it by the "
-                             "not-a-knot cubic spline")
+    lo, hi = TRANSFER_RESONANCE_BAND
+    record["frequencies"] = (f"stored at every node of the build grid within {lo:g} ... {hi:g}"
+                             " sqrt(g / LBP) (the heave-pitch resonance at speed) and above "
+                             "6 sqrt(g / LBP), every second node elsewhere; statistics "
+                             "integrated on the whole grid, the stored values interpolated "
+                             "onto it by the not-a-knot cubic spline")
     record["columns"] = ("squared modulus of the response per unit wave amplitude in the "
                          "statistics table's non-dimensional form per (zeta_a / LBP); added "
                          "resistance R_aw / zeta_a^2 * 1e3 / (rho g LBP), signed")

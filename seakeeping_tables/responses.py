@@ -19,7 +19,8 @@ from .strip_theory import StripHull, head_sea_response, wave_response, weight_cu
 
 __all__ = ["Settings", "series60_strip_hull", "wave_frequencies", "table_responses",
            "STATION_ACC", "STATION_REL", "LWL_OVER_LBP", "TRANSFER_HEADINGS_DEG",
-           "TRANSFER_COLUMNS", "transfer_frequency_index", "transfer_functions"]
+           "TRANSFER_COLUMNS", "TRANSFER_RESONANCE_BAND", "transfer_frequency_index",
+           "transfer_functions"]
 
 STATION_ACC = (0, 5, 10, 15, 20)
 STATION_REL = (1, 2, 3, 4, 20)
@@ -120,17 +121,32 @@ TRANSFER_COLUMNS = (
 )
 
 
+# Wave frequencies [sqrt(g / LBP)] at which the transfer table keeps every node of the dense
+# part of the grid: the heave and pitch resonance in head and bow seas at speed, narrow
+# there (Fn 0.35, L/B 5.5, B/T 2: |heave|^2 peaks at 9.3 at Omega 1.83, 7.2 and 2.9 one
+# node either side), falls within it for every hull of the family and Froude number.
+TRANSFER_RESONANCE_BAND = (1.2, 3.0)
+
+
 def transfer_frequency_index(settings: Settings = Settings()):
     """The nodes of :func:`wave_frequencies` at which the transfer table stores its values:
-    every second node of the dense part below 6 sqrt(g/L), every node above.
+    below 6 sqrt(g/L) every node within :data:`TRANSFER_RESONANCE_BAND` and every second
+    node outside it, every node above 6 sqrt(g/L) (119 of the 160 default nodes).
 
     The statistics are integrated on the whole grid, the stored values interpolated
-    (cubic) onto it.  The dense part carries smooth RAOs, where every second node keeps the
-    statistics within 0.25 %; above 6 sqrt(g/L) the grid is already coarse for the
-    short-wave added resistance and bending moment, and thinning it would change the
-    smallest seas' statistics by several per cent (measured on five hulls of the family)."""
+    (cubic) onto it.  Outside the band the dense part carries smooth RAOs, where every
+    second node keeps the head-sea statistics of the 120 hulls of the family within 0.02 %
+    (motions) and 0.36 % (added resistance, whose radiated power is cut at zero in short
+    waves: a kink the spline rounds); every second node inside it too missed the
+    resonance peak at speed by up to 0.32 % (heave) and 0.6 % (added resistance).  Above 6
+    sqrt(g/L) the grid is already coarse for the short-wave added resistance and bending
+    moment, and thinning it would change the smallest seas' statistics by several per cent
+    (measured on five hulls of the family)."""
     n_low = int(settings.n_omega * 0.75)
-    return np.concatenate([np.arange(0, n_low, 2), np.arange(n_low, settings.n_omega)])
+    omega = wave_frequencies(settings, 1.0, 1.0)[:n_low]        # sqrt(g / LBP)
+    lo, hi = TRANSFER_RESONANCE_BAND
+    low = (np.arange(n_low) % 2 == 0) | ((omega >= lo) & (omega <= hi))
+    return np.concatenate([np.flatnonzero(low), np.arange(n_low, settings.n_omega)])
 
 
 def transfer_functions(hull: StripHull, froude, heading_deg=TRANSFER_HEADINGS_DEG,

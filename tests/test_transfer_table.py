@@ -59,6 +59,24 @@ def test_statistics_table_recovered_within_half_a_percent(table, hull):
             assert err.max() < 0.005, (quantity, fn, err.max())
 
 
+def test_narrow_resonance_at_speed_is_stored(tmp_path):
+    """The sharpest head-sea resonance of the family (L/B 5.5, B/T 2, Fn 0.35: |heave|^2
+    9.3 at one node, 7.2 and 2.9 at its neighbours) lies within the band of stored
+    frequencies where every node is kept: the motions within 0.1 %, the added resistance
+    within 0.5 % (every second node there missed them by 0.3 % and 0.6 %)."""
+    lb, bt, cb, fn = 5.5, 2.0, 0.75, 0.35
+    built = build_transfer(GridSettings(lb=(lb,), bt=(bt,), cb=(cb,), froude=(fn,)),
+                           workers=1, progress=False, heading_deg=(0.0, 180.0))
+    built.save(tmp_path / "one.npz")
+    one = TransferTable.load(tmp_path / "one.npz")
+    stats = one.statistics(lb=lb, bt=bt, cb=cb, froude=fn, lbp_m=LBP,
+                           hs_m=np.array(H13) * LBP, heading_deg=180.0)
+    reference = table_responses(series60_strip_hull(lb, bt, cb), fn, H13)
+    for quantity, value in reference.items():
+        err = _relative_error(stats.values[quantity], value).max()
+        assert err < (0.005 if quantity.startswith("added") else 0.001), (quantity, err)
+
+
 def test_head_seas_are_the_head_sea_strip_theory(table):
     """The 180 deg column is head_sea_response's: the table's squared moduli at the stored
     frequencies (written and read back: float32 with a 15-bit mantissa)."""
@@ -209,10 +227,10 @@ SHIPPED = resources.files("seakeeping_tables").joinpath("data",
 @pytest.mark.skipif(not SHIPPED.is_file(), reason="transfer table not built")
 def test_shipped_table_recovers_the_shipped_statistics_table():
     """The shipped files: below 100 MB; on every hull node they share, every Froude number
-    and H13/LBP, the head-sea PM statistics within 0.5 % wherever a value is at least 1e-3
-    of its quantity's largest on the hull.  (With a floor of 1e-4, two of 23,400
-    added-resistance values, at 1.06e-4 of the maximum, deviate by 0.53 and 0.60 %; the
-    load time and these figures: benchmarks/transfer_table.py.)"""
+    and H13/LBP, the head-sea PM statistics within 0.5 %: abs(ours - table) / max(abs(table),
+    1e-4 of the quantity's largest on the hull).  (Worst 0.35 %, the added resistance at
+    H13/LBP 0.01; every other quantity within 0.02 %; the load time and these figures:
+    benchmarks/transfer_table.py.)"""
     from seakeeping_tables.shipped import regenerated_table, transfer_table
     assert SHIPPED.stat().st_size < 100e6
     shipped, statistics = transfer_table(), regenerated_table().dataset
@@ -225,7 +243,7 @@ def test_shipped_table_recovers_the_shipped_statistics_table():
                                           hs_m=h13 * LBP).values
                 for quantity, value in ours.items():
                     ref = statistics[quantity].sel(lb=lb, bt=bt, cb=cb).values
-                    floor = 1e-3 * np.max(np.abs(ref))
+                    floor = 1e-4 * np.max(np.abs(ref))
                     err = np.abs(value - ref) / np.maximum(np.abs(ref), floor)
                     assert err.max() < 0.005, (lb, bt, cb, quantity, err.max())
 
@@ -237,7 +255,7 @@ def test_build_command(tmp_path):
                                       "--no-progress", "--output", str(out)])
     assert res.exit_code == 0, res.output
     built = TransferTable.load(out)
-    assert built.values.shape == (1, 1, 1, 2, 7, 100, 19)
+    assert built.values.shape == (1, 1, 1, 2, 7, transfer_frequency_index().size, 19)
     assert built.provenance["generator"] == "seakeeping_tables.build.build_transfer"
     res = CliRunner().invoke(tables, ["build", "--transfer", "--h13", "0.02", "--output",
                                       str(out)], standalone_mode=False)
