@@ -3,14 +3,20 @@ today's head-sea PM statistics table recovered from it (issue 12, item 4).
 
 For every hull node the two tables share (L/B 5.5, 7, 8.5; B/T 2 ... 4 by 0.5; CB 0.55 ...
 0.90 by 0.05), every Froude number and every H13/LBP of the shipped statistics table, the
-statistics from the transfer functions (heads seas, one-parameter PM) against the table's:
-the largest and the 99th-percentile relative deviation per quantity and the number of
-values beyond 0.5 %, each value compared where it is at least 1e-4 of its quantity's
-largest value on that hull (the floor below which a relative deviation is not counted); the
-largest deviation is also given with a floor of 1e-3.  And the interpolation between hull
+statistics from the transfer functions (heads seas, one-parameter PM) against the table's.
+The measure: abs(ours - table) / max(abs(table), FLOOR * top), top the largest abs(table)
+of that quantity on that hull (every Froude number, H13/LBP and station), FLOOR = 1e-4 (a
+value below it is 0.0000 in a table of 4 decimals scaled to the hull's largest); per
+quantity the largest deviation and where it occurs (hull, Fn, H13/LBP, station, the value
+and its share of top), the 99th percentile and the number of values beyond 0.5 %; the
+largest deviation also with floors of 1e-3 and 1e-5.  And the interpolation between hull
 nodes: at hulls midway between the table's nodes, the statistics of the shipped table
 against those of a table built for that hull alone (same strip theory and quadrature), every
-heading, Froude numbers 0.05 ... 0.35, one-parameter PM seas.  Prints JSON.
+heading, Froude numbers 0.05 ... 0.35, one-parameter PM seas.
+
+Load times: cold (the file's pages dropped from the page cache with posix_fadvise, the
+first load in this process) and warm (best of 3), each beside the statistics table's.
+Prints JSON.
 
     python benchmarks/transfer_table.py
 """
@@ -18,38 +24,61 @@ heading, Froude numbers 0.05 ... 0.35, one-parameter PM seas.  Prints JSON.
 from __future__ import annotations
 
 import json
+import os
 import time
+from pathlib import Path
 
 import numpy as np
 
 from design.seakeeping_table import HULL_AXES
 from seakeeping_tables.build import GridSettings, build_transfer
-from seakeeping_tables.shipped import TRANSFER_FILE, data_file, regenerated_table, transfer_table
+from seakeeping_tables.shipped import (REGENERATED_FILE, TRANSFER_FILE, data_file,
+                                       regenerated_table, transfer_table)
 
 TARGET = 0.005
 FLOOR = 1e-4
-WIDER_FLOOR = 1e-3
+OTHER_FLOORS = (1e-3, 1e-5)
 
 
-def load_time(repeat=3):
-    """Best of ``repeat`` loads [s] and the table."""
-    best = np.inf
+def _drop_from_page_cache(path):
+    """Evict the file's pages from the page cache (no privileges needed; a no-op where
+    posix_fadvise is missing)."""
+    if not hasattr(os, "posix_fadvise"):
+        return False
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+        os.posix_fadvise(fd, 0, 0, os.POSIX_FADV_DONTNEED)
+    finally:
+        os.close(fd)
+    return True
+
+
+def load_times(loader, path, repeat=3):
+    """(cold, warm best of ``repeat``) seconds of ``loader()`` and the table."""
+    dropped = _drop_from_page_cache(path)
+    start = time.perf_counter()
+    table = loader()
+    cold = time.perf_counter() - start
+    warm = np.inf
     for _ in range(repeat):
         start = time.perf_counter()
-        table = transfer_table()
-        best = min(best, time.perf_counter() - start)
-    return best, table
+        table = loader()
+        warm = min(warm, time.perf_counter() - start)
+    return {"cold_s": round(cold, 3) if dropped else None, "warm_s": round(warm, 3)}, table
 
 
 def recovered(transfer, statistics):
     """Deviation of the transfer table's head-sea PM statistics from the statistics table
-    on their common hull nodes: {quantity: (max, p99, n)} and the wall time."""
+    on their common hull nodes: {quantity: {...}} (module docstring), the number of hulls
+    and the wall time."""
     ds = statistics.dataset
     common = {a: np.intersect1d(ds[a].values, transfer.axes[a]) for a in HULL_AXES}
     froude = ds["froude"].values
     h13 = ds["h13_over_lbp"].values
     lbp = 100.0
     errors: dict[str, list] = {}
+    worst: dict[str, dict] = {}
     start = time.perf_counter()
     n_hulls = 0
     for lb in common["lb"]:
@@ -61,18 +90,28 @@ def recovered(transfer, statistics):
                 for quantity, ours in stats.values.items():
                     ref = ds[quantity].sel(lb=lb, bt=bt, cb=cb).values   # (froude, h13[, st])
                     top = np.max(np.abs(ref))
-                    for key, floor in (("", FLOOR), ("wider", WIDER_FLOOR)):
+                    for floor in (FLOOR, *OTHER_FLOORS):
                         err = np.abs(ours - ref) / np.maximum(np.abs(ref), floor * top)
-                        errors.setdefault((quantity, key), []).append(err.ravel())
+                        errors.setdefault((quantity, floor), []).append(err.ravel())
+                    err = np.abs(ours - ref) / np.maximum(np.abs(ref), FLOOR * top)
+                    at = np.unravel_index(np.argmax(err), err.shape)
+                    if err[at] > worst.get(quantity, {}).get("max", -1.0):
+                        station = ds[quantity].dims[-1] if ref.ndim == 3 else None
+                        worst[quantity] = {
+                            "max": float(err[at]), "lb": float(lb), "bt": float(bt),
+                            "cb": float(cb), "froude": float(froude[at[0]]),
+                            "h13_over_lbp": float(h13[at[1]]),
+                            "station": int(ds[station].values[at[2]]) if station else None,
+                            "table": float(ref[at]), "ours": float(ours[at]),
+                            "table_over_top": float(abs(ref[at]) / top)}
     elapsed = time.perf_counter() - start
     summary = {}
-    for (q, key), e in errors.items():
-        e = np.concatenate(e)
-        if key:
-            summary[q]["max_floor_1e-3"] = float(np.max(e))
-            continue
-        summary[q] = {"max": float(np.max(e)), "p99": float(np.quantile(e, 0.99)),
+    for q in worst:
+        e = np.concatenate(errors[q, FLOOR])
+        summary[q] = {**worst[q], "p99": float(np.quantile(e, 0.99)),
                       "beyond_target": int(np.sum(e >= TARGET)), "n": int(e.size)}
+        for floor in OTHER_FLOORS:
+            summary[q][f"max_floor_{floor:g}"] = float(np.max(np.concatenate(errors[q, floor])))
     return summary, n_hulls, elapsed
 
 
@@ -103,19 +142,25 @@ def between_hull_nodes(transfer):
 
 
 def main():
-    path = data_file(TRANSFER_FILE)
+    path = Path(str(data_file(TRANSFER_FILE)))
     size_mb = path.stat().st_size / 1e6
-    seconds, transfer = load_time()
-    summary, n_hulls, elapsed = recovered(transfer, regenerated_table())
-    worst = max(v["max"] for v in summary.values())
+    transfer_load, transfer = load_times(transfer_table, path)
+    statistics_load, statistics = load_times(regenerated_table,
+                                             Path(str(data_file(REGENERATED_FILE))))
+    summary, n_hulls, elapsed = recovered(transfer, statistics)
+    worst = max(summary.values(), key=lambda v: v["max"])
     print(json.dumps({
         "file": TRANSFER_FILE, "file_mb": round(size_mb, 1), "limit_mb": 100,
-        "load_s_best_of_3": round(seconds, 3), "limit_s": 2.0,
+        "load": {"transfer_table": transfer_load, "statistics_table": statistics_load,
+                 "limit_s": 2.0},
         "shape": list(transfer.values.shape),
         "axes": {a: list(map(float, v)) for a, v in transfer.axes.items()},
+        "stored_frequencies": int(transfer.omega.size),
+        "integration_frequencies": int(transfer.integration_omega.size),
         "statistics_table_recovered": {
-            "hulls": n_hulls, "target": TARGET, "worst": worst, "within_target": worst < TARGET,
-            "per_quantity": summary},
+            "hulls": n_hulls, "target": TARGET, "floor": FLOOR,
+            "worst": {"quantity": next(q for q, v in summary.items() if v is worst), **worst},
+            "within_target": worst["max"] < TARGET, "per_quantity": summary},
         "statistics_s_per_hull": round(elapsed / n_hulls, 4),
         "between_hull_nodes": between_hull_nodes(transfer),
     }, indent=1))
