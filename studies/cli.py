@@ -140,7 +140,8 @@ def check_paths_first(command: click.Command, inputs=None, outputs=None, default
                       origin: str | None = None):
     """Make ``command`` check its paths before it runs: ``inputs`` {parameter: check of an
     input file}, ``outputs`` {parameter: option name} of output files; ``defaults``
-    {parameter: path used when none is given} so that a default output is checked too;
+    {parameter: path used when none is given, or a function of the other arguments that
+    gives it} so that a default output is checked too;
     ``origin``: the parameter whose path prefixes the command's user errors."""
     from studies.user_checks import in_study
     from studies.user_files import check_output_file
@@ -151,7 +152,7 @@ def check_paths_first(command: click.Command, inputs=None, outputs=None, default
     def checked(**kwargs):
         for name, default in (defaults or {}).items():
             if kwargs.get(name) is None:
-                kwargs[name] = default
+                kwargs[name] = default(kwargs) if callable(default) else default
         given = [kwargs.get(name) for name in inputs]
         for name, check in inputs.items():
             if kwargs.get(name) is not None:
@@ -183,13 +184,16 @@ def _register_table_commands():
     """``tables`` and ``rao`` come from the strip-theory package; their paths are checked
     here, at the user's boundary (the strip-theory package does not depend on studies)."""
     try:
-        from seakeeping_tables.cli import DEFAULT_BUILD_FILE, rao, tables
+        from seakeeping_tables.cli import (DEFAULT_BUILD_FILE, DEFAULT_TRANSFER_FILE, rao,
+                                           tables)
     except ImportError:  # strip-theory commands not available in this build
         return
     from studies.user_files import check_table_file
 
     check_paths_first(tables.commands["build"], outputs={"output": "--output"},
-                      defaults={"output": Path(DEFAULT_BUILD_FILE)})
+                      defaults={"output": lambda kw: Path(DEFAULT_TRANSFER_FILE
+                                                          if kw.get("transfer")
+                                                          else DEFAULT_BUILD_FILE)})
     check_paths_first(tables.commands["show"],
                       inputs={"table_path": lambda p: check_table_file(p, "--table")},
                       outputs={"json_path": "--json"})
