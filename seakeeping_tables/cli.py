@@ -5,6 +5,7 @@ group registers them and checks their input and output paths before they run, se
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 from pathlib import Path
 
 import click
@@ -18,6 +19,12 @@ _PATH = click.Path(path_type=Path)
 # `tables build` writes here unless told otherwise: never over the installed table silently.
 DEFAULT_BUILD_FILE = "extended_series60_regenerated.nc"
 DEFAULT_TRANSFER_FILE = "extended_series60_transfer.npz"
+# The spectra of `tables show --spectrum`: Bretschneider is the two-parameter
+# Pierson-Moskowitz spectrum of Hs and the period (design.spectra.bretschneider).
+SPECTRUM_CHOICES = {"pierson_moskowitz": "pierson_moskowitz",
+                    "bretschneider": "pierson_moskowitz", "jonswap": "jonswap"}
+DEFAULT_TRANSFER_FROUDE = (0.1, 0.15, 0.2, 0.25, 0.3)
+DEFAULT_TRANSFER_H13 = (0.01, 0.02, 0.03, 0.05, 0.075, 0.1)
 
 
 def _floats(text, name):
@@ -29,6 +36,8 @@ def _floats(text, name):
         raise UserError(f"--{name}: expected comma-separated numbers, got {text!r}") from None
     if not values:
         raise UserError(f"--{name}: no values given")
+    if not all(np.isfinite(values)):
+        raise UserError(f"--{name}: numbers must be finite, got {text!r}")
     return values
 
 
@@ -117,43 +126,62 @@ def _save(ds, path: Path):
 @click.option("--compare", is_flag=True,
               help="Beside the published sample (L/B 7, B/T 3, CB 0.65), with relative "
                    "differences.")
-@click.option("--froude", default=None, help="Columns (default: the sample's Fn).")
-@click.option("--h13", default=None, help="Rows, H13/LBP (default: the sample's).")
+@click.option("--froude", default=None,
+              help="Columns, Froude numbers on LWL = 1.017 LBP (default: the sample's; "
+                   "with --heading 0.1 ... 0.3).")
+@click.option("--speed-kn", "speed_kn", default=None,
+              help="Columns as speeds [kn] instead of --froude (needs --lbp-m).")
+@click.option("--h13", default=None,
+              help="Rows, H13/LBP (default: the sample's; with --heading 0.01 ... 0.1).")
+@click.option("--hs-m", "hs_m", default=None,
+              help="Rows as significant wave heights Hs [m] instead of --h13 (needs --lbp-m).")
 @click.option("--json", "json_path", type=_PATH, default=None,
               help="Write rows {quantity, station, h13_over_lbp, froude, value}.")
 @click.option("--heading", default=None,
-              help="Wave headings [deg, 180 head seas], comma-separated: the statistics "
-                   "from the transfer table, for the sea states of --h13 (and --tz/--tp).")
+              help="Wave headings [deg, 180 head seas, 0 following], comma-separated: the "
+                   "statistics from the transfer table, for the sea states of the rows "
+                   "(and --tz/--tp).")
 @click.option("--transfer-table", "transfer_path", type=_PATH, default=None,
               help="With --heading: a transfer table file (default: the shipped one).")
-@click.option("--tz", default=None, help="With --heading: zero up-crossing periods [s].")
-@click.option("--tp", default=None, help="With --heading: peak periods [s].")
+@click.option("--tz", default=None,
+              help="With --heading: zero up-crossing periods [s], each with every row's "
+                   "wave height (needs --lbp-m).")
+@click.option("--tp", default=None, help="With --heading: peak periods [s], as --tz.")
 @click.option("--lbp-m", "lbp_m", type=float, default=None,
-              help="With --tz/--tp: the ship's LBP [m] (the periods are dimensional).")
-@click.option("--spectrum", type=click.Choice(["pierson_moskowitz", "jonswap"]),
-              default="pierson_moskowitz",
-              help="With --tz/--tp: two-parameter PM or JONSWAP; without a period the "
-                   "one-parameter PM of H13.")
-@click.option("--gamma", type=float, default=3.3, help="JONSWAP peak enhancement.")
+              help="The ship's LBP [m], for --speed-kn, --hs-m, --tz and --tp.")
+@click.option("--spectrum", type=click.Choice(list(SPECTRUM_CHOICES)), default=None,
+              help="With --tz/--tp: pierson_moskowitz or its other name bretschneider (the "
+                   "two-parameter spectrum, default), or jonswap; without a period the sea "
+                   "is the one-parameter Pierson-Moskowitz of Hs.")
+@click.option("--gamma", type=float, default=None,
+              help="With --spectrum jonswap: the peak enhancement (default 3.3).")
 @click.option("--spreading", type=float, default=None,
-              help="With --heading: cos^2s spreading exponent s (default long-crested).")
-def show(lb, bt, cb, table_path, compare, froude, h13, json_path, heading, transfer_path,
-         tz, tp, lbp_m, spectrum, gamma, spreading):
+              help="With --heading: cos^2s spreading exponent s about each heading "
+                   "(default long-crested).")
+def show(lb, bt, cb, table_path, compare, froude, speed_kn, h13, hs_m, json_path, heading,
+         transfer_path, tz, tp, lbp_m, spectrum, gamma, spreading):
     """Print one hull's table in the published sample's layout; with --heading, the
-    statistics of any heading and sea state from the table of transfer functions."""
+    statistics of any speed, heading and sea state (Hs with Tz or Tp in a Pierson-Moskowitz
+    / Bretschneider or JONSWAP spectrum, long-crested or spread) from the table of transfer
+    functions."""
     from design.seakeeping_table import QUANTITIES, SAMPLE_HULL
 
     from .shipped import regenerated_table, sample_table
 
     transfer_only = {"--transfer-table": transfer_path, "--tz": tz, "--tp": tp,
-                     "--lbp-m": lbp_m, "--spreading": spreading}
+                     "--spectrum": spectrum, "--gamma": gamma, "--spreading": spreading}
     if heading is None and any(v is not None for v in transfer_only.values()):
         given = [k for k, v in transfer_only.items() if v is not None]
-        raise UserError(f"{', '.join(given)}: only with --heading (the transfer table)")
+        raise UserError(f"{', '.join(given)}: only with --heading (the transfer table; "
+                        "--heading 180 for head seas)")
     if heading is not None and (compare or table_path):
         raise UserError("--heading shows the transfer table: no --compare or --table")
+    if lbp_m is not None and not (np.isfinite(lbp_m) and lbp_m > 0):
+        raise UserError(f"--lbp-m must be a positive length in metres, got {lbp_m:g}")
+    speeds = _columns(froude, speed_kn, lbp_m)
+    heights = _rows_of_heights(h13, hs_m, lbp_m)
     if heading is not None:
-        return _show_transfer(lb, bt, cb, transfer_path, froude, h13, json_path,
+        return _show_transfer(lb, bt, cb, transfer_path, speeds, heights, json_path,
                               _floats(heading, "heading"), tz, tp, lbp_m, spectrum, gamma,
                               spreading)
 
@@ -163,11 +191,12 @@ def show(lb, bt, cb, table_path, compare, froude, h13, json_path, heading, trans
         raise UserError(f"--compare: the published sample is for L/B {SAMPLE_HULL['lb']}, "
                         f"B/T {SAMPLE_HULL['bt']}, CB {SAMPLE_HULL['cb']}; this hull is "
                         f"L/B {lb}, B/T {bt}, CB {cb}")
-    fns = _floats(froude, "froude") or tuple(sample.dataset["froude"].values)
-    hs = _floats(h13, "h13") or tuple(sample.dataset["h13_over_lbp"].values)
+    fns = speeds.froude or tuple(sample.dataset["froude"].values)
+    hs = heights.h13_over_lbp or tuple(sample.dataset["h13_over_lbp"].values)
     rows, text = [], []
     text.append(f"Extended Series 60, L/B {lb:g}, B/T {bt:g}, CB {cb:g} "
                 f"({table.name}{'; beside the published sample' if compare else ''})")
+    text += speeds.notes(lbp_m) + heights.notes(lbp_m)
     for quantity, (station_dim, meaning) in QUANTITIES.items():
         stations = table.dataset[station_dim].values if station_dim else [None]
         for st in stations:
@@ -260,40 +289,132 @@ def _json_number(v):
     return float(v) if np.isfinite(v) else None
 
 
-def _show_transfer(lb, bt, cb, path, froude, h13, json_path, headings, tz, tp, lbp_m,
-                   spectrum, gamma, spreading):
-    """Blocks of each quantity and heading: rows the sea states, columns Fn."""
-    from design.seakeeping_table import QUANTITIES
+@dataclass(frozen=True)
+class _Columns:
+    """The Froude numbers of the columns, and the speeds [kn] they were given as."""
+
+    froude: tuple | None
+    speed_kn: tuple | None = None
+
+    def labels(self, fns):
+        if self.speed_kn is None:
+            return [f"  Fn {f:<6.3g}" for f in fns]
+        return [f"  {v:>6.3g} kn" for v in self.speed_kn]
+
+    def notes(self, lbp_m):
+        if self.speed_kn is None:
+            return []
+        return ["speeds " + ", ".join(f"{v:g}" for v in self.speed_kn) + " kn: Fn "
+                + ", ".join(f"{f:.4f}" for f in self.froude)
+                + f" (on LWL = 1.017 LBP, LBP {lbp_m:g} m)"]
+
+
+@dataclass(frozen=True)
+class _Heights:
+    """The rows' H13/LBP, and the Hs [m] they were given as."""
+
+    h13_over_lbp: tuple | None
+    hs_m: tuple | None = None
+
+    def notes(self, lbp_m):
+        if self.hs_m is None:
+            return []
+        return ["wave heights Hs " + ", ".join(f"{h:g}" for h in self.hs_m) + " m: H13/LBP "
+                + ", ".join(f"{h:.4f}" for h in self.h13_over_lbp) + f" (LBP {lbp_m:g} m)"]
+
+
+def _columns(froude, speed_kn, lbp_m) -> _Columns:
+    """--froude or --speed-kn (with --lbp-m) as Froude numbers on LWL = 1.017 LBP."""
+    from design.seaway import table_froude_number
+    from design.units import KN
+
+    if froude is not None and speed_kn is not None:
+        raise UserError("give --froude or --speed-kn, not both")
+    if speed_kn is None:
+        return _Columns(_floats(froude, "froude"))
+    speeds = _floats(speed_kn, "speed-kn")
+    if lbp_m is None:
+        raise UserError("--speed-kn: give the ship's --lbp-m (the Froude number needs it)")
+    if any(not (np.isfinite(v) and v >= 0) for v in speeds):
+        raise UserError(f"--speed-kn: speeds must be zero or positive, got {speed_kn}")
+    return _Columns(tuple(float(table_froude_number(v * KN, lbp_m)) for v in speeds), speeds)
+
+
+def _rows_of_heights(h13, hs_m, lbp_m) -> _Heights:
+    """--h13 (H13/LBP) or --hs-m (with --lbp-m) as H13/LBP."""
+    if h13 is not None and hs_m is not None:
+        raise UserError("give --h13 (H13/LBP) or --hs-m (Hs in metres), not both")
+    if hs_m is None:
+        return _Heights(_floats(h13, "h13"))
+    heights = _floats(hs_m, "hs-m")
+    if lbp_m is None:
+        raise UserError("--hs-m: give the ship's --lbp-m (the table's heights are H13/LBP)")
+    if any(not (np.isfinite(h) and h > 0) for h in heights):
+        raise UserError(f"--hs-m: wave heights must be positive, got {hs_m}")
+    return _Heights(tuple(h / lbp_m for h in heights), heights)
+
+
+def _sea_spectrum(spectrum, gamma, periods):
+    """The WaveSpectrum of --spectrum / --gamma (None without a period)."""
     from design.spectra import WaveSpectrum
+
+    if not periods:
+        if spectrum is not None or gamma is not None:
+            given = "--spectrum" if spectrum is not None else "--gamma"
+            raise UserError(f"{given}: a spectrum needs a period (--tz or --tp); without one "
+                            "the sea is the one-parameter Pierson-Moskowitz of Hs")
+        return None
+    kind = SPECTRUM_CHOICES[spectrum or "pierson_moskowitz"]
+    if gamma is not None and kind != "jonswap":
+        raise UserError("--gamma: only with --spectrum jonswap")
+    return WaveSpectrum(kind) if gamma is None else WaveSpectrum(kind, gamma)
+
+
+def _show_transfer(lb, bt, cb, path, speeds, heights, json_path, headings, tz, tp, lbp_m,
+                   spectrum, gamma, spreading):
+    """Blocks of each quantity and heading: rows the sea states, columns Fn (or speeds)."""
+    from design.seakeeping_table import QUANTITIES
     from design.transfer_table import TransferTable
 
     from .shipped import transfer_table
 
-    table = TransferTable.load(path) if path else transfer_table()
-    fns = _floats(froude, "froude") or (0.1, 0.15, 0.2, 0.25, 0.3)
-    hs = _floats(h13, "h13") or (0.01, 0.02, 0.03, 0.05, 0.075, 0.1)
-    periods, kind = (_floats(tz, "tz"), "tz") if tz else (_floats(tp, "tp"), "tp")
-    if tz and tp:
+    if tz is not None and tp is not None:
         raise UserError("give --tz or --tp, not both")
+    periods, kind = (_floats(tz, "tz"), "tz") if tz is not None else (_floats(tp, "tp"), "tp")
     if periods and lbp_m is None:
-        raise UserError("--tz/--tp: give the ship's --lbp-m (the periods are dimensional)")
-    lbp = lbp_m or 100.0                  # without a period the sea is scale-free
+        raise UserError(f"--{kind}: give the ship's --lbp-m (the periods are dimensional)")
+    wave = _sea_spectrum(spectrum, gamma, periods)
+    if spreading is not None and not (np.isfinite(spreading) and spreading > 0):
+        raise UserError(f"--spreading: the cos^2s exponent s must be positive, got "
+                        f"{spreading:g}")
+    table = TransferTable.load(path) if path else transfer_table()
+    fns = speeds.froude or DEFAULT_TRANSFER_FROUDE
+    hs = heights.h13_over_lbp or DEFAULT_TRANSFER_H13
+    lbp = lbp_m or 100.0                  # without a dimension given the sea is scale-free
     h_grid, t_grid = np.meshgrid(hs, periods or (np.nan,), indexing="ij")
     sea = {"hs_m": h_grid.ravel() * lbp}
     if periods:
         sea[f"{kind}_s"] = t_grid.ravel()
-        sea["spectrum"] = WaveSpectrum(spectrum, gamma)
-    labels = [f"{h:7.3f}" + (f" {t:6.2f}" if periods else "")
+        sea["spectrum"] = wave
+    in_metres = heights.hs_m is not None
+    labels = [(f"{h * lbp:7.3g}" if in_metres else f"{h:7.3f}")
+              + (f" {t:6.2f}" if periods else "")
               for h, t in zip(h_grid.ravel(), t_grid.ravel())]
     stats = table.statistics(lb=lb, bt=bt, cb=cb, froude=np.array(fns)[None, :],
                              heading_deg=np.array(headings)[:, None], lbp_m=lbp,
                              spreading_s=spreading, **sea)
-    sea_name = (f"{spectrum}{f' gamma {gamma:g}' if spectrum == 'jonswap' else ''}, "
-                f"{kind.capitalize()} in s, LBP {lbp:g} m" if periods
-                else "one-parameter Pierson-Moskowitz")
-    click.echo(f"Extended Series 60, L/B {lb:g}, B/T {bt:g}, CB {cb:g} ({table.name}; "
-               f"{sea_name}{f', cos^2s spreading s = {spreading:g}' if spreading else ''})")
-    head = "H13/LBP" + (f" {kind.capitalize():>6}" if periods else "")
+    if periods:
+        name = spectrum or "pierson_moskowitz"
+        sea_name = (f"{name}{f' gamma {wave.gamma:g}' if wave.kind == 'jonswap' else ''}, "
+                    f"{kind.capitalize()} in s, LBP {lbp:g} m")
+    else:
+        sea_name = "one-parameter Pierson-Moskowitz of Hs"
+    text = [f"Extended Series 60, L/B {lb:g}, B/T {bt:g}, CB {cb:g} ({table.name}; "
+            f"{sea_name}{f', cos^2s spreading s = {spreading:g}' if spreading else ''})"]
+    text += speeds.notes(lbp_m) + heights.notes(lbp_m)
+    head = ("   Hs m" if in_metres else "H13/LBP") + (f" {kind.capitalize():>6}" if periods
+                                                      else "")
+    columns = "".join(speeds.labels(fns))
     rows = []
     for quantity, (_, meaning) in QUANTITIES.items():
         stations = stats.stations.get(quantity, (None,))
@@ -303,24 +424,30 @@ def _show_transfer(lb, bt, cb, path, froude, h13, json_path, headings, tz, tp, l
                      else stats.zero_encounter_share[quantity][..., k])
             for m, mu in enumerate(headings):
                 lines = [meaning + (f", station {st}" if st is not None else "")
-                         + f", heading {mu:g} deg",
-                         head + "".join(f"  Fn {f:<6.3g}" for f in fns)]
+                         + f", heading {mu:g} deg", head + columns]
                 for i, label in enumerate(labels):
                     lines.append(label + "".join(f"  {_fmt(v)}" for v in value[m, :, i]))
-                    rows += [{"quantity": quantity, "station": st, "heading_deg": mu,
-                              "h13_over_lbp": float(h_grid.ravel()[i]),
-                              f"{kind}_s": _json_number(t_grid.ravel()[i]),
-                              "froude": f, "value": _json_number(value[m, j, i]),
-                              "zero_encounter_share": _json_number(share[m, j, i])}
-                             for j, f in enumerate(fns)]
+                    for j, f in enumerate(fns):
+                        row = {"quantity": quantity, "station": st, "heading_deg": mu,
+                               "h13_over_lbp": float(h_grid.ravel()[i]),
+                               f"{kind}_s": _json_number(t_grid.ravel()[i]), "froude": f,
+                               "value": _json_number(value[m, j, i]),
+                               "zero_encounter_share": _json_number(share[m, j, i])}
+                        if in_metres:
+                            row["hs_m"] = float(h_grid.ravel()[i] * lbp)
+                        if speeds.speed_kn is not None:
+                            row["speed_kn"] = speeds.speed_kn[j]
+                        rows.append(row)
                 worst = float(np.max(share[m]))
                 if worst > 0.01:
                     what = "the mean" if quantity.startswith("added") else "a variance"
                     lines.append(f"(up to {100 * worst:.0f} % of {what} from waves met "
                                  "near zero encounter frequency)")
-                click.echo("\n" + "\n".join(lines))
-    if json_path is not None:
+                text.append("\n" + "\n".join(lines))
+    if json_path is not None:  # written before printing: a closed console must not lose it
         json_path.write_text(json.dumps(rows, indent=1))
+    click.echo("\n".join(text))
+    if json_path is not None:
         click.echo(f"\nwrote {json_path}")
 
 

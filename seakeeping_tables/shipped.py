@@ -42,11 +42,13 @@ def regenerated_table() -> SeakeepingTable:
 
 def transfer_table() -> TransferTable:
     """The family's transfer functions at every heading (``seadesign tables build
-    --transfer``): :class:`design.transfer_table.TransferTable`."""
+    --transfer``; provenance in ``data/README.md``):
+    :class:`design.transfer_table.TransferTable`."""
     ref = data_file(TRANSFER_FILE)
     if not ref.is_file():
-        raise UserError("the Extended Series 60 transfer table is not installed; build it "
-                        "with `seadesign tables build --transfer` (about 2 min on 2 cores) "
-                        "and give the file with --transfer-table PATH")
+        raise UserError(f"the Extended Series 60 transfer table is not installed ({ref}); "
+                        "build it with `seadesign tables build --transfer --output "
+                        f"{ref}` (about 2 min on 2 cores), or give a built file with "
+                        "--transfer-table PATH")
     with resources.as_file(ref) as path:
         return TransferTable.load(path, name="transfer")

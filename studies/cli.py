@@ -188,14 +188,16 @@ def _register_table_commands():
                                            tables)
     except ImportError:  # strip-theory commands not available in this build
         return
-    from studies.user_files import check_table_file
+    from studies.user_files import check_table_file, check_transfer_table_file
 
     check_paths_first(tables.commands["build"], outputs={"output": "--output"},
                       defaults={"output": lambda kw: Path(DEFAULT_TRANSFER_FILE
                                                           if kw.get("transfer")
                                                           else DEFAULT_BUILD_FILE)})
     check_paths_first(tables.commands["show"],
-                      inputs={"table_path": lambda p: check_table_file(p, "--table")},
+                      inputs={"table_path": lambda p: check_table_file(p, "--table"),
+                              "transfer_path": lambda p: check_transfer_table_file(
+                                  p, "--transfer-table")},
                       outputs={"json_path": "--json"})
     check_paths_first(rao, inputs={"hull_file": _check_hull_file},
                       outputs={"json_path": "--json", "plot_path": "--plot"}, origin="hull_file")

@@ -19,6 +19,7 @@ from design.errors import UserError
 # start with these bytes (Unidata netCDF file format specification, "magic").
 NETCDF3_MAGIC = (b"CDF\x01", b"CDF\x02")
 HDF5_MAGIC = b"\x89HDF\r\n\x1a\n"  # netCDF-4 (not readable by the scipy engine)
+ZIP_MAGIC = b"PK\x03\x04"  # a zip archive, as numpy's .npz files are
 
 
 def _cause(err: OSError) -> str:
@@ -63,6 +64,20 @@ def check_table_file(path: Path, what: str = "seakeeping table") -> None:
     if not head.startswith(NETCDF3_MAGIC):
         raise UserError(f"{what} {path} is not a table file (a netCDF file written by "
                         "`seadesign tables build` is expected)")
+
+
+def check_transfer_table_file(path: Path, what: str = "transfer table") -> None:
+    """A table of transfer functions: present and a zip (npz) file (``tables build
+    --transfer`` output)."""
+    path = _existing_file(path, what, f"{what} {path}: no such file", "a table file")
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(4)
+    except OSError as err:
+        raise UserError(f"{what} {path}: cannot read it ({_cause(err)})") from None
+    if head != ZIP_MAGIC:
+        raise UserError(f"{what} {path} is not a transfer table (an .npz file written by "
+                        "`seadesign tables build --transfer` is expected)")
 
 
 def check_output_file(path: Path | None, option: str, inputs=()) -> None:

@@ -3,6 +3,7 @@ recovered from it, head seas equal to the head-sea strip theory, encounter-frequ
 moments in following seas against the three-branch encounter spectrum, sea-state
 identities of the spectra, ranges, the file and the ``tables show`` command."""
 
+import json
 from importlib import resources
 
 import numpy as np
@@ -13,6 +14,7 @@ from design.errors import OutOfRangeError, UserError
 from design.response_statistics import encounter_spectrum
 from design.spectra import WaveSpectrum, period_ratio, pierson_moskowitz_peak_frequency
 from design.transfer_table import TransferTable
+from design.units import KN
 from seakeeping_tables.build import GridSettings, build_transfer
 from seakeeping_tables.cli import tables
 from seakeeping_tables.irregular_seas import pierson_moskowitz
@@ -218,6 +220,126 @@ def test_show_transfer_command(tmp_path, table):
                                       "--heading", "180", "--transfer-table", str(path),
                                       "--tz", "6"], standalone_mode=False)
     assert isinstance(res.exception, UserError) and "lbp" in str(res.exception)
+
+
+def test_show_transfer_speeds_and_heights_in_metres(tmp_path, table):
+    """--speed-kn and --hs-m (with --lbp-m) are the Froude numbers and H13/LBP they stand
+    for; Bretschneider is the two-parameter Pierson-Moskowitz spectrum; JONSWAP's gamma
+    and cos^2s spreading reach the statistics."""
+    path = tmp_path / "t.npz"
+    table.save(path)
+    lbp, speeds, heights, tp = 150.0, (12.0, 18.0), (2.5, 5.0), 9.0
+
+    def rows(*args):
+        out = tmp_path / "rows.json"
+        res = CliRunner().invoke(tables, ["show", "--lb", "6", "--bt", "3.5", "--cb", "0.7",
+                                          "--heading", "150", "--transfer-table", str(path),
+                                          "--lbp-m", str(lbp), "--json", str(out),
+                                          *map(str, args)])
+        assert res.exit_code == 0, res.output
+        return res.output, json.loads(out.read_text())
+
+    text, by_speed = rows("--speed-kn", "12,18", "--hs-m", "2.5,5", "--tp", tp,
+                          "--spectrum", "bretschneider")
+    assert "12 kn" in text and "Hs m" in text and "bretschneider" in text
+    fns = np.array(speeds) * KN / np.sqrt(9.80665 * LWL_OVER_LBP * lbp)
+    direct = table.statistics(lb=6.0, bt=3.5, cb=0.7, froude=fns, lbp_m=lbp,
+                              hs_m=np.array(heights), tp_s=tp, heading_deg=150.0)
+    pitch = [r for r in by_speed if r["quantity"] == "pitch_rms_deg"]
+    assert len(pitch) == 4
+    for r in pitch:
+        j, i = speeds.index(r["speed_kn"]), heights.index(r["hs_m"])
+        assert r["froude"] == pytest.approx(fns[j], rel=1e-12)
+        assert r["value"] == pytest.approx(direct.values["pitch_rms_deg"][j, i], rel=1e-12)
+    _, by_froude = rows("--froude", ",".join(map(str, fns)), "--h13",
+                        ",".join(str(h / lbp) for h in heights), "--tp", tp)
+    assert [r["value"] for r in by_froude] == pytest.approx([r["value"] for r in by_speed],
+                                                             rel=1e-12)
+    _, jonswap = rows("--speed-kn", "12", "--hs-m", "5", "--tp", tp, "--spectrum", "jonswap",
+                      "--gamma", "5", "--spreading", "2")
+    reference = table.statistics(lb=6.0, bt=3.5, cb=0.7, froude=fns[0], lbp_m=lbp, hs_m=5.0,
+                                 tp_s=tp, heading_deg=150.0, spreading_s=2.0,
+                                 spectrum=WaveSpectrum("jonswap", 5.0))
+    heave = next(r for r in jonswap if r["quantity"] == "heave_rms_over_lbp")
+    assert heave["value"] == pytest.approx(float(reference.values["heave_rms_over_lbp"]),
+                                           rel=1e-12)
+
+
+SHOW = ("tables", "show", "--lb", "7", "--bt", "3", "--cb", "0.65")
+SHOW_REFUSED = {
+    "both periods": (("--heading", "180", "--tz", "6", "--tp", "8", "--lbp-m", "100"),
+                     "--tz or --tp"),
+    "period without a length": (("--heading", "180", "--tz", "6"), "--lbp-m"),
+    "speed without a length": (("--heading", "180", "--speed-kn", "15"), "--lbp-m"),
+    "height without a length": (("--heading", "180", "--hs-m", "3"), "--lbp-m"),
+    "speed and Froude": (("--heading", "180", "--froude", "0.2", "--speed-kn", "15",
+                          "--lbp-m", "100"), "--froude or --speed-kn"),
+    "height two ways": (("--heading", "180", "--h13", "0.02", "--hs-m", "2", "--lbp-m",
+                         "100"), "--h13"),
+    "spectrum without a period": (("--heading", "180", "--spectrum", "jonswap"), "period"),
+    "gamma without JONSWAP": (("--heading", "180", "--tz", "7", "--lbp-m", "100", "--gamma",
+                               "2"), "--gamma"),
+    "gamma below one": (("--heading", "180", "--tz", "7", "--lbp-m", "100", "--spectrum",
+                         "jonswap", "--gamma", "0.5"), "gamma"),
+    "unknown spectrum": (("--heading", "180", "--spectrum", "ochi"), "--spectrum"),
+    "spreading not positive": (("--heading", "180", "--spreading", "0"), "--spreading"),
+    "heading not a number": (("--heading", "head"), "--heading"),
+    "heading not finite": (("--heading", "nan"), "--heading"),
+    "negative length": (("--heading", "180", "--lbp-m", "-3"), "--lbp-m"),
+    "negative speed": (("--heading", "180", "--speed-kn", "-2", "--lbp-m", "100"),
+                       "--speed-kn"),
+    "negative height": (("--heading", "180", "--hs-m", "-2", "--lbp-m", "100"), "--hs-m"),
+    "zero period": (("--heading", "180", "--tz", "0", "--lbp-m", "100"), "period"),
+    "Froude beyond the table": (("--heading", "180", "--froude", "0.5"), "froude"),
+    "sea state without a heading": (("--tz", "6", "--lbp-m", "100"), "--heading"),
+    "not a transfer table": (("--heading", "180", "--transfer-table", "{study}"),
+                             "not a transfer table"),
+    "no transfer table there": (("--heading", "180", "--transfer-table", "{missing}"),
+                                "no such file"),
+}
+
+
+@pytest.mark.parametrize("case", SHOW_REFUSED)
+def test_show_transfer_refuses_bad_input_in_one_line(tmp_path, table, case):
+    """Exit code 2 and one line naming the problem, no traceback (through `seadesign`)."""
+    from studies.cli import main
+
+    path = tmp_path / "t.npz"
+    table.save(path)
+    args, words = SHOW_REFUSED[case]
+    study = tmp_path / "study.toml"
+    study.write_text("[a]\n")
+    args = [a.format(study=study, missing=tmp_path / "none.npz") for a in args]
+    if "--transfer-table" not in args:
+        args += ["--transfer-table", str(path)]
+    res = CliRunner().invoke(main, [*SHOW, *args])
+    assert res.exit_code == 2, res.output
+    assert "Traceback" not in res.output
+    lines = res.output.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("seadesign: error: "), res.output
+    assert words in lines[0], lines[0]
+
+
+def test_missing_shipped_transfer_table_says_how_to_build_it(tmp_path, monkeypatch):
+    from seakeeping_tables import shipped
+
+    monkeypatch.setattr(shipped, "data_file", lambda name: tmp_path / name)
+    with pytest.raises(UserError, match="tables build --transfer"):
+        shipped.transfer_table()
+
+
+def test_build_transfer_default_file_name(tmp_path, monkeypatch):
+    """Without --output, `tables build --transfer` writes extended_series60_transfer.npz
+    (not the statistics table's name) in the current folder."""
+    from studies.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    res = CliRunner().invoke(main, ["tables", "build", "--transfer", "--lb", "7", "--bt", "3",
+                                    "--cb", "0.65", "--froude", "0.1", "--workers", "1",
+                                    "--no-progress"])
+    assert res.exit_code == 0, res.output
+    assert [p.name for p in tmp_path.iterdir()] == ["extended_series60_transfer.npz"]
+    assert TransferTable.load(tmp_path / "extended_series60_transfer.npz").axes["froude"] == [0.1]
 
 
 SHIPPED = resources.files("seakeeping_tables").joinpath("data",
