@@ -77,7 +77,7 @@ DEFAULT_GRID = GridSettings()
 # statistics table's own nodes show the largest interpolation error (heave and added
 # resistance 4 ... 6 % at the 95th percentile between B/T 2, 3, 4, against 2 ... 4 % between
 # L/B 5.5, 7, 8.5 and below 1 % between CB nodes 0.05 apart).  The whole 525-hull grid would
-# make a file of about 310 MB; these 120 hulls keep it below 100 MB.
+# make a file of about 370 MB; these 120 hulls keep it below 100 MB (85 MB).
 TRANSFER_GRID = GridSettings(lb=_axis(5.5, 7.0, 8.5),
                              cb=_axis(*np.round(np.arange(0.55, 0.9001, 0.05), 3)))
 
