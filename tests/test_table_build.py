@@ -90,6 +90,30 @@ def test_show_command_json_and_compare(tmp_path, small_table):
     assert "Fn" in res.output and "%" in res.output
 
 
+def test_show_speeds_and_heights_in_metres(tmp_path, small_table):
+    """--speed-kn and --hs-m with --lbp-m are the Froude numbers and H13/LBP they stand for."""
+    from design.seaway import table_froude_number
+    from design.units import KN
+
+    path = tmp_path / "t.nc"
+    small_table.to_netcdf(path, engine="scipy")
+    lbp = 120.0
+    fn = float(table_froude_number(10.0 * KN, lbp))
+
+    def rows(*args):
+        out = tmp_path / "rows.json"
+        res = CliRunner().invoke(tables, ["show", "--lb", "7", "--bt", "3", "--cb", "0.65",
+                                          "--table", str(path), "--json", str(out), *args])
+        assert res.exit_code == 0, res.output
+        return res.output, json.loads(out.read_text())
+
+    text, by_speed = rows("--speed-kn", "10", "--hs-m", "3.6", "--lbp-m", str(lbp))
+    assert "10 kn: Fn" in text and "Hs 3.6 m" in text
+    _, by_froude = rows("--froude", str(fn), "--h13", str(3.6 / lbp))
+    assert [r["value"] for r in by_speed] == pytest.approx([r["value"] for r in by_froude],
+                                                            rel=1e-12)
+
+
 def test_show_compare_refuses_other_hulls(tmp_path, small_table):
     path = tmp_path / "t.nc"
     small_table.to_netcdf(path, engine="scipy")
