@@ -30,10 +30,10 @@ from pathlib import Path
 
 import numpy as np
 
-from design.seakeeping_table import HULL_AXES
+from design.seakeeping_table import HULL_AXES, SeakeepingTable
+from design.transfer_table import TransferTable
 from seakeeping_tables.build import GridSettings, build_transfer
-from seakeeping_tables.shipped import (REGENERATED_FILE, TRANSFER_FILE, data_file,
-                                       regenerated_table, transfer_table)
+from seakeeping_tables.shipped import REGENERATED_FILE, TRANSFER_FILE, data_file
 
 TARGET = 0.005
 FLOOR = 1e-4
@@ -144,9 +144,12 @@ def between_hull_nodes(transfer):
 def main():
     path = Path(str(data_file(TRANSFER_FILE)))
     size_mb = path.stat().st_size / 1e6
-    transfer_load, transfer = load_times(transfer_table, path)
-    statistics_load, statistics = load_times(regenerated_table,
-                                             Path(str(data_file(REGENERATED_FILE))))
+    # the files themselves each time (transfer_table() may cache its table)
+    transfer_load, transfer = load_times(lambda: TransferTable.load(path, name="transfer"),
+                                         path)
+    statistics_path = Path(str(data_file(REGENERATED_FILE)))
+    statistics_load, statistics = load_times(lambda: SeakeepingTable.load(statistics_path),
+                                             statistics_path)
     summary, n_hulls, elapsed = recovered(transfer, statistics)
     worst = max(summary.values(), key=lambda v: v["max"])
     print(json.dumps({

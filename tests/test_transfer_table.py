@@ -324,8 +324,9 @@ def test_missing_shipped_transfer_table_says_how_to_build_it(tmp_path, monkeypat
     from seakeeping_tables import shipped
 
     monkeypatch.setattr(shipped, "data_file", lambda name: tmp_path / name)
+    load = getattr(shipped.transfer_table, "__wrapped__", shipped.transfer_table)  # uncached
     with pytest.raises(UserError, match="tables build --transfer"):
-        shipped.transfer_table()
+        load()
 
 
 def test_build_transfer_default_file_name(tmp_path, monkeypatch):
