@@ -72,6 +72,14 @@ def sea_state_label(h13_m: float, fraction: float | None = None) -> str:
     return text if fraction is None else f"{text}, {100 * fraction:.1f} %"
 
 
+def _sea_label(s: dict, with_share: bool = True) -> str:
+    """The label of a sea-state record: its own ``label`` when it has one (a climate
+    route's representative sea state: Hs and Tp), else H13 and the share of the route."""
+    if s.get("label"):
+        return s["label"]
+    return sea_state_label(s["h13_m"], s["fraction"] if with_share else None)
+
+
 def png_bytes(fig: Figure) -> bytes:
     """The figure as PNG (fixed metadata: the same figure gives the same bytes)."""
     buf = io.BytesIO()
@@ -97,7 +105,8 @@ def _shade_speeds(ax, speed_range_kn, x_lo, x_hi, label=None):
 
 
 # ---------------------------------------------------------------------- effective power
-def effective_power(curves: dict, sea_states: list[dict], title: str) -> Figure:
+def effective_power(curves: dict, sea_states: list[dict], title: str,
+                    legend_title: str | None = None) -> Figure:
     """Total EHP against speed in every sea state, calm water, and calm water * 1.25."""
     with mpl.rc_context(STYLE):
         fig = _figure(PAGE_WIDTH_IN, 5.3)
@@ -120,8 +129,8 @@ def effective_power(curves: dict, sea_states: list[dict], title: str) -> Figure:
                     marker=st["marker"], color=st["color"], markeredgecolor="black",
                     markersize=7, linestyle="none", zorder=5)
         sea_handles = [Line2D([], [], markeredgecolor="black",
-                              label=sea_state_label(s["h13_m"], s["fraction"]),
-                              **sea_state_style(j, m)) for j, s in enumerate(sea_states)]
+                              label=_sea_label(s), **sea_state_style(j, m))
+                       for j, s in enumerate(sea_states)]
         top = max(np.nanmax(c["total_kw"]) for c in curves["sea_states"]) * mw
         ax.set_ylim(0, min(top, 2.2 * max(c["total_at_attainable_speed_kw"]
                                           for c in curves["sea_states"]) * mw) * 1.05)
@@ -131,8 +140,8 @@ def effective_power(curves: dict, sea_states: list[dict], title: str) -> Figure:
         ax.set_title(title)
         ax.legend(loc="upper left")
         fig.legend(handles=sea_handles, loc="outside lower center", ncol=2,
-                   title="sea state: H13, share of route (marker: speed attainable at the "
-                   "installed power)")
+                   title=legend_title or "sea state: H13, share of route (marker: speed "
+                   "attainable at the installed power)")
     return fig
 
 
@@ -165,7 +174,8 @@ def power_components(curves: dict, sea_states: list[dict], title: str) -> Figure
                     label=f"calm water x {1 + curves['margin']:.2f}" if j == 0 else None)
             ax.axvline(c["attainable_speed_kn"], color="black", linewidth=1.0,
                        linestyle=":", label="attainable speed" if j == 0 else None)
-            ax.set_title(sea_state_label(s["h13_m"], s["fraction"]) + " of route", fontsize=9.5)
+            ax.set_title(s.get("label") or sea_state_label(s["h13_m"], s["fraction"]) + " of route",
+                         fontsize=9.5)
             ax.grid(True)
         for ax in axes.flat[m:]:
             ax.set_visible(False)
@@ -184,8 +194,12 @@ def power_components(curves: dict, sea_states: list[dict], title: str) -> Figure
 
 # ---------------------------------------------------------------------- speed in waves
 def speed_against_h13(sea_states: list[dict], design_h13_m: float, floor_kn: float,
-                      title: str) -> Figure:
-    """Speed without and with the motion limits against H13, binding limits marked."""
+                      title: str, annotate: bool = True) -> Figure:
+    """Speed without and with the motion limits against H13, binding limits marked.
+
+    ``annotate``: name the binding limit beside each point (for a few sea states); else
+    the legend names them, and a cross marks where a limit is exceeded even at the speed
+    floor, the legend below the axes (many sea states)."""
     h = np.array([s["h13_m"] for s in sea_states])
     v_power = np.array([s["speed_resistance_only_kn"] for s in sea_states])
     v_motion = np.array([s["speed_with_motions_kn"] for s in sea_states])
@@ -209,6 +223,14 @@ def speed_against_h13(sea_states: list[dict], design_h13_m: float, floor_kn: flo
                     markeredgewidth=1.5,
                     label=None if crit in shown else f"binding: {CRITERION_LABELS.get(crit, crit)}")
             shown.add(crit)
+            if not annotate:
+                if s.get("limits_violated_at_floor"):
+                    ax.plot([hj], [vj], linestyle="none", marker="x", markersize=6,
+                            color="black", markeredgewidth=1.3, zorder=6,
+                            label=None if "floor" in shown else
+                            "limit exceeded even at the speed floor")
+                    shown.add("floor")
+                continue
             text = CRITERION_LABELS.get(crit, crit)
             if s.get("limits_violated_at_floor"):
                 text += "\n(exceeded at the floor)"
@@ -223,7 +245,10 @@ def speed_against_h13(sea_states: list[dict], design_h13_m: float, floor_kn: flo
         top = ax.secondary_xaxis("top", functions=(lambda x: x / FT, lambda x: x * FT))
         top.set_xlabel("H13 [ft]")
         ax.set_title(title)
-        ax.legend(loc="lower left")
+        if annotate:
+            ax.legend(loc="lower left")
+        else:
+            fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncol=2)
     return fig
 
 
@@ -281,7 +306,7 @@ def motion_indices(curves: dict, sea_states: list[dict], title: str) -> Figure:
             ax.set_xlim(v[0], v[-1])
         for ax in axes[-1, :]:
             ax.set_xlabel("ship speed $V$ [kn]")
-        handles = [Line2D([], [], label=sea_state_label(s["h13_m"]), markeredgecolor="black",
+        handles = [Line2D([], [], label=_sea_label(s, False), markeredgecolor="black",
                           **sea_state_style(j, m)) for j, s in enumerate(sea_states)]
         handles.append(Line2D([], [], color="black", linewidth=2.0, linestyle=(0, (6, 2)),
                               label="limit"))
@@ -316,7 +341,7 @@ def open_water_diagram(curves: dict, sea_states: list[dict], title: str) -> Figu
             for q in ("kt", "ten_kq", "eta0"):
                 ax.plot([p["advance_ratio"]], [p[q]], marker=st["marker"], color=st["color"],
                         markeredgecolor="black", linestyle="none", zorder=5,
-                        label=sea_state_label(s["h13_m"]) if q == "kt" else None)
+                        label=_sea_label(s, False) if q == "kt" else None)
         ax.set_xlim(0, j[-1] * 1.02)
         ax.set_ylim(0, max(max(curves["ten_kq"]), max(curves["eta0"])) * 1.08)
         ax.set_xlabel("advance ratio $J = V_A / (n D)$ [-]")
@@ -700,4 +725,184 @@ def designs_speed_against_h13(designs: list[dict], design_h13_m: float | None,
         order = sorted(range(len(labels)), key=lambda i: labels[i].startswith("binding"))
         fig.legend([handles[i] for i in order], [labels[i] for i in order],
                    loc="outside lower center", ncol=2)
+    return fig
+
+
+# ---------------------------------------------------------------------- climate routes
+# What sets the speed in a sea state of a climate route: the engine alone (""), one of the
+# motion limits, or nothing (hove to: no steerage way).  Colours tell them apart on the
+# polar plot and the map alike (Paul Tol's bright scheme, safe for colour-blind readers).
+HOVE_TO = "hove_to"
+SPEED_SETTERS = ("", "acceleration_crew", "acceleration_cargo", "deck_wetness", "slamming",
+                 HOVE_TO)
+SETTER_LABELS = {"": "no limit (engine)", **CRITERION_LABELS, HOVE_TO: "hove to"}
+SETTER_COLOURS = {"": "#f2f2f2", "acceleration_crew": "#AA3377",
+                  "acceleration_cargo": "#EE6677", "deck_wetness": "#4477AA",
+                  "slamming": "#CCBB44", HOVE_TO: "#222222"}
+SETTER_MARKERS = {**CRITERION_MARKERS, HOVE_TO: "X"}
+
+
+def hs_class_style(j: int, m: int) -> dict:
+    """Colour of Hs class j of m (viridis, darker for lower seas)."""
+    return {"color": mpl.colormaps["viridis"](0.0 if m == 1 else 0.9 * j / (m - 1))}
+
+
+POLAR_STEP_DEG = 2.0  # the curves between the computed headings: linear in the heading
+
+
+def _mirrored(heading_deg, values):
+    """Angles [rad] off the bow and values over both sides: starboard (0 ... pi off the
+    bow, clockwise from the top) and port (mirrored), as one line from following seas on
+    the port side through head seas to following seas on the starboard side; between the
+    computed headings the speed is interpolated linearly in the heading (a chord of the
+    polar plot would not be), not beyond them."""
+    off_bow = 180.0 - np.asarray(heading_deg, dtype=float)
+    order = np.argsort(off_bow)
+    a, v = off_bow[order], np.asarray(values, dtype=float)[order]
+    if a.size > 1:
+        fine = np.union1d(np.arange(a[0], a[-1], POLAR_STEP_DEG), a)
+        v = np.interp(fine, a, v)
+        v[~np.isfinite(np.interp(fine, a, np.asarray(values, float)[order]))] = np.nan
+        a = fine
+    a = np.radians(a)
+    return np.concatenate([-a[::-1], a]), np.concatenate([v[::-1], v])
+
+
+def speed_polar(polar: dict, title: str) -> Figure:
+    """Attainable speed against wave heading, one curve per Hs class: head seas at the
+    top, following seas at the bottom, starboard at the right and port mirrored at the
+    left (the responses are the same on both sides).
+
+    ``polar``: ``{"hs_m": [H], "hs_share": [H], "heading_deg": [M],
+    "speed_with_motions_kn": [[H x M]], "speed_resistance_only_kn": [[H x M]],
+    "dominant": [[H x M]] (what sets the speed most of the time: "" none, a limit or
+    "hove_to")}``, None where the climate has no sea state.  Markers: the cells where a
+    motion limit (or heaving to) sets the speed most of the time; dashed: the speed at the
+    installed power (resistance and power only), seen only where a limit reduces it.
+    """
+    hs = np.asarray(polar["hs_m"], dtype=float)
+    heading = np.asarray(polar["heading_deg"], dtype=float)
+    vm = np.array(polar["speed_with_motions_kn"], dtype=float)
+    vp = np.array(polar["speed_resistance_only_kn"], dtype=float)
+    dominant = polar["dominant"]
+    m = hs.size
+    with mpl.rc_context(STYLE):
+        fig = _figure(PAGE_WIDTH_IN, 5.7)
+        ax = fig.add_subplot(projection="polar")
+        ax.set_theta_zero_location("N")
+        ax.set_theta_direction(-1)  # clockwise: starboard at the right
+        ax.set_thetalim(-np.pi, np.pi)
+        for j in range(m):
+            colour = hs_class_style(j, m)["color"]
+            t, r = _mirrored(heading, vp[j])
+            ax.plot(t, r, color=colour, linestyle=(0, (3, 2)), linewidth=1.0, alpha=0.8)
+            t, r = _mirrored(heading, vm[j])
+            ax.plot(t, r, color=colour, linewidth=1.7)
+        shown = []
+        for j in range(m):
+            for k, h in enumerate(heading):
+                d = dominant[j][k]
+                if not d or not np.isfinite(vm[j, k]):
+                    continue
+                a = np.radians(180.0 - h)
+                for side in {a, -a}:
+                    ax.plot([side], [vm[j, k]], linestyle="none", marker=SETTER_MARKERS[d],
+                            markersize=6.5, markerfacecolor=SETTER_COLOURS[d],
+                            markeredgecolor="black", markeredgewidth=0.7, zorder=5,
+                            clip_on=False)
+                if d not in shown:
+                    shown.append(d)
+        top = np.nanmax(np.concatenate([vp.ravel(), vm.ravel(), [1.0]]))
+        ax.set_rlim(0, math.ceil(top / 5.0 + 0.05) * 5.0)
+        rticks = np.arange(5.0, ax.get_rmax() + 0.1, 5.0)
+        ax.set_rticks(rticks, [f"{r:g} kn" for r in rticks])
+        ax.set_rlabel_position(202.5)  # along the port quarter, clear of the curves' ends
+        ax.tick_params(axis="y", labelsize=8.5, labelcolor="0.25")
+        ticks = np.arange(-150, 181, 30)
+        names = {0: "180°\nhead seas", 90: "90°\nbeam", -90: "90°\nbeam",
+                 180: "0° following seas"}
+        ax.set_xticks(np.radians(ticks), [names.get(int(t), f"{180 - abs(int(t))}°")
+                                          for t in ticks])
+        for x, text, ha in ((0.0, "port", "left"), (1.0, "starboard", "right")):
+            ax.text(x, 0.0, text, transform=ax.transAxes, ha=ha, va="bottom", fontsize=9,
+                    style="italic")
+        ax.set_title(title, pad=14)
+        handles = [Line2D([], [], color=hs_class_style(j, m)["color"], linewidth=1.7,
+                          label=f"Hs {h:g} m ({100 * f:.1f} %)" if 100 * f >= 0.05
+                          else f"Hs {h:g} m (<0.05 %)")
+                   for j, (h, f) in enumerate(zip(hs, polar["hs_share"]))]
+        fig.legend(handles=handles, loc="outside right upper", ncol=1,
+                   title="Hs class (share\nof the time at sea)", fontsize=8.5,
+                   title_fontsize=8.5, handlelength=1.6, labelspacing=0.25)
+        keys = [Line2D([], [], color="0.3", linewidth=1.7, label="with the motion limits"),
+                Line2D([], [], color="0.3", linewidth=1.0, linestyle=(0, (3, 2)),
+                       label="at the installed power\n(resistance and power only)")]
+        keys += [Line2D([], [], linestyle="none", marker=SETTER_MARKERS[d], markersize=6.5,
+                        markerfacecolor=SETTER_COLOURS[d], markeredgecolor="black",
+                        markeredgewidth=0.7, label=SETTER_LABELS[d])
+                 for d in SPEED_SETTERS if d in shown]
+        fig.legend(handles=keys, loc="outside lower center", ncol=2,
+                   fontsize=8.5, title="lines: speed; markers: what sets the speed most of "
+                   "the time (Hs class, heading)", title_fontsize=8.5)
+    return fig
+
+
+def binding_limit_map(cells: dict, title: str) -> Figure:
+    """What sets the speed in each (Hs class, heading) cell: the limit that binds most of
+    the time there (or none: the engine; or hove to), annotated with the share of the
+    cell's time in which some motion limit binds or the ship is hove to [%].
+
+    ``cells``: ``{"hs_m", "hs_share", "heading_deg", "dominant": [[H x M]] (None: no sea
+    state in the cell), "limited_share": [[H x M]] (0 ... 1)}``.
+    """
+    hs = np.asarray(cells["hs_m"], dtype=float)
+    heading = np.asarray(cells["heading_deg"], dtype=float)
+    dominant = cells["dominant"]
+    limited = np.array([[np.nan if v is None else v for v in row]
+                        for row in cells["limited_share"]], dtype=float)
+    code = np.array([[np.nan if d is None else SPEED_SETTERS.index(d) for d in row]
+                     for row in dominant], dtype=float)
+    cmap = mpl.colors.ListedColormap([SETTER_COLOURS[d] for d in SPEED_SETTERS])
+    norm = mpl.colors.BoundaryNorm(np.arange(len(SPEED_SETTERS) + 1) - 0.5, cmap.N)
+    with mpl.rc_context(STYLE):
+        fig = _figure(PAGE_WIDTH_IN, 1.9 + 0.24 * hs.size)
+        ax = fig.add_subplot()
+        ax.pcolormesh(np.arange(heading.size + 1) - 0.5, np.arange(hs.size + 1) - 0.5,
+                      np.ma.masked_invalid(code), cmap=cmap, norm=norm, edgecolors="white",
+                      linewidth=1.0)
+        for j in range(hs.size):
+            for k in range(heading.size):
+                share = limited[j, k]
+                if not np.isfinite(share) or share <= 0:
+                    continue
+                d = dominant[j][k]
+                dark = d in ("acceleration_crew", "deck_wetness", HOVE_TO)
+                text = "<1" if share < 0.005 else f"{100 * share:.0f}"
+                ax.text(k, j, text, ha="center", va="center", fontsize=8,
+                        color="white" if dark else "black")
+        ax.set_xticks(np.arange(heading.size),
+                      [f"{h:g}" + {180.0: "\nhead", 90.0: "\nbeam", 0.0: "\nfollowing"}.get(h, "")
+                       for h in heading])
+        ax.set_yticks(np.arange(hs.size), [f"{h:g}" for h in hs])
+        ax.set_xlim(-0.5, heading.size - 0.5)
+        ax.set_ylim(-0.5, hs.size - 0.5)
+        ax.set_xlabel("wave heading [deg] (180 head seas, 0 following; port and starboard "
+                      "alike)")
+        ax.set_ylabel("significant wave height Hs [m]")
+        ax.grid(False)
+        ax.tick_params(length=0)
+        right = ax.secondary_yaxis("right")
+        right.set_yticks(np.arange(hs.size),
+                         [f"{100 * f:.1f}" if 100 * f >= 0.05 else "<0.05"
+                          for f in cells["hs_share"]])
+        right.tick_params(length=0, labelsize=8.5)
+        right.set_ylabel("share of the time at sea in the Hs class [%]")
+        ax.set_title(title)
+        present = {d for row in dominant for d in row if d is not None}
+        handles = [mpl.patches.Patch(facecolor=SETTER_COLOURS[d], edgecolor="0.5",
+                                     label=SETTER_LABELS[d])
+                   for d in SPEED_SETTERS if d in present or d == ""]
+        fig.legend(handles=handles, loc="outside lower center", ncol=min(3, len(handles)),
+                   title="colour: what sets the speed most of the time in the cell\n"
+                   "number: % of the cell's time a limit binds or the ship is hove to")
     return fig
