@@ -348,7 +348,13 @@ def study_payload(results) -> dict:
         "installed_power_rule": spec.method.installed_power_rule.model_dump(),
         "notes": base["notes"],
     }
-    curves = ship_curves(results)
+    climate = ds.attrs.get("averaging") == "time"
+    shown = skipped = None
+    if climate:
+        study["climate_route"] = climate_route_payload(model.route, ds)
+        shown, skipped = zip(*(representative_sea_states(ds, i)
+                               for i in range(ds.sizes["design"])))
+    curves = ship_curves(results, shown)
     ships = {}
     for i, name in enumerate(base["ships"]):
         ship = dict(base["ships"][name])
@@ -357,8 +363,131 @@ def study_payload(results) -> dict:
             s["fuel_part_load_extrapolated"] = bool(
                 ds["fuel_part_load_extrapolated"].values[i, j])
         ship["curves"] = curves[i]
+        if climate:
+            ship["climate"] = climate_cells(ds, i)
+            ship["representative_sea_states"] = {
+                "method": REPRESENTATIVE_METHOD,
+                "sea_state_index": [int(j) for j in shown[i]],
+                "sea_states": [{**ship["sea_states"][j], "label": _representative_label(
+                    ship["sea_states"][j])} for j in shown[i]],
+                "hove_to_skipped_hs_m": skipped[i]}
         ships[name] = ship
     return {"study": study, "ships": ships}
+
+
+# ====================================================================== climate routes
+REPRESENTATIVE_METHOD = ("head seas (or the heading nearest them), one sea state per Hs "
+                         "class: the period of that class most frequent in head seas "
+                         "(over all legs); sea states where the ship is hove to skipped")
+
+
+def _representative_label(s: dict) -> str:
+    return f"Hs {s['h13_m']:g} m, Tp {s['tp_s']:.1f} s"
+
+
+def representative_sea_states(ds, i: int) -> tuple[list[int], list[float]]:
+    """The sea states of a climate route that the curves against speed are drawn for
+    (design ``i``): head seas, one per Hs class, the period of the class that is most
+    frequent in head seas over all legs (see :data:`REPRESENTATIVE_METHOD`).  Returns the
+    sea-state indices, in increasing Hs, and the Hs classes skipped because the ship is
+    hove to in that sea state."""
+    hs, tp = ds["h13_m"].values, ds["tp_s"].values
+    heading, fraction = ds["heading_deg"].values, ds["fraction"].values
+    hove_to = ds["hove_to"].values[i]
+    head = heading == heading[np.argmin(np.abs(heading - 180.0))]
+    shown, skipped = [], []
+    for c in np.unique(hs[head]):
+        cls = np.flatnonzero(head & (hs == c))
+        periods, index = np.unique(np.round(tp[cls], 9), return_inverse=True)
+        weight = np.bincount(index, weights=fraction[cls])
+        best = cls[index == int(np.argmax(weight))]
+        j = int(best[np.argmax(fraction[best])])  # its most frequent leg's sea state
+        if hove_to[j]:
+            skipped.append(float(c))
+        else:
+            shown.append(j)
+    return shown, skipped
+
+
+def speed_setter(ds, i: int) -> np.ndarray:
+    """What sets the speed in each sea state of design ``i``: "" the engine alone, a motion
+    limit's name, or "hove_to" (counted as hove to only, whatever limit is recorded)."""
+    binding = np.asarray(ds["binding_limit"].values[i], dtype=object)
+    return np.where(ds["hove_to"].values[i], rf.HOVE_TO, binding)
+
+
+def climate_cells(ds, i: int) -> dict:
+    """Design ``i`` on a climate route by Hs class (rows) and heading (columns): the speeds
+    time-weighted over the periods and legs of each cell (as ``seadesign evaluate``
+    prints them), what sets the speed most of the time in each cell, the share of the
+    cell's time in which a motion limit binds or the ship is hove to, and the shares of the
+    whole time at sea by what sets the speed (summing to one)."""
+    hs, heading = ds["h13_m"].values, ds["heading_deg"].values
+    fraction = ds["fraction"].values
+    classes, headings = np.unique(hs), np.unique(heading)
+    setter = speed_setter(ds, i)
+    vm = ds["speed_with_motions_kn"].values[i]
+    vp = ds["speed_resistance_only_kn"].values[i]
+    shape = (classes.size, headings.size)
+    speed_m, speed_p = np.full(shape, np.nan), np.full(shape, np.nan)
+    share, limited = np.zeros(shape), np.full(shape, np.nan)
+    dominant = [[None] * headings.size for _ in classes]
+    for a, c in enumerate(classes):
+        for b, h in enumerate(headings):
+            sel = (hs == c) & (heading == h)
+            w = fraction[sel].sum()
+            if not w > 0:
+                continue
+            share[a, b] = w
+            speed_m[a, b] = np.sum(vm[sel] * fraction[sel]) / w
+            speed_p[a, b] = np.sum(vp[sel] * fraction[sel]) / w
+            by = {d: fraction[sel & (setter == d)].sum() for d in rf.SPEED_SETTERS}
+            dominant[a][b] = max(rf.SPEED_SETTERS, key=lambda d: by[d])  # ties: the first
+            limited[a, b] = 1.0 - by[""] / w
+    total = fraction.sum()
+    shares = {d or "none": float(fraction[setter == d].sum() / total) for d in rf.SPEED_SETTERS}
+    return {"hs_m": classes, "heading_deg": headings,
+            "hs_share": np.array([fraction[hs == c].sum() / total for c in classes]),
+            "time_share": share / total, "speed_with_motions_kn": speed_m,
+            "speed_resistance_only_kn": speed_p, "dominant": dominant,
+            "limited_share": limited, "time_share_by_speed_setter": shares}
+
+
+def climate_route_payload(route, ds) -> dict:
+    """A climate route as the report describes it: legs, climates, spectrum, averaging,
+    design sea state (all from the route the model ran and its result)."""
+    leg_of = ds["leg"].values
+    fraction = ds["fraction"].values
+    legs = []
+    for leg in route.legs:
+        c = leg.climate
+        headings = leg.headings()
+        legs.append({
+            "name": leg.name, "distance_nm": leg.distance_m / NAUTICAL_MILE,
+            "time_share": float(fraction[leg_of == leg.name].sum()),
+            "climate": c.name, "climate_source": c.source,
+            "period": {"tz": "Tz", "tp": "Tp"}.get(c.period_kind, "none (Hs only)"),
+            "hs_classes": int(c.hs_m.size),
+            "hs_range_m": [float(c.hs_m.min()), float(c.hs_m.max())],
+            "cells": int(np.count_nonzero(c.frequency.sum(axis=0))),
+            "season": leg.season or "all year", "reversed_headings": leg.reversed_headings,
+            "headings_deg": headings.heading_deg, "heading_probability": headings.probability,
+            "sea_states": int(np.count_nonzero(leg_of == leg.name))})
+    design = route.design_sea_state(ds.attrs["design_h13_m"])
+    spectrum = route.spectrum
+    return {
+        "legs": legs,
+        "spectrum": {"kind": spectrum.kind,
+                     "gamma": spectrum.gamma if spectrum.kind == "jonswap" else None},
+        "spreading_s": route.spreading_s,
+        "heavy_weather": None if route.policy is None else {
+            "hs_above_m": route.policy.hs_above_m, "angle_deg": route.policy.angle_deg},
+        "wind_relation": route.wind_relation, "reduction": route.reduction,
+        "averaging": "time",
+        "sea_states": int(ds.sizes["sea_state"]),
+        "design_sea_state": {"h13_m": float(design["h13_m"]), "tp_s": float(design["tp_s"]),
+                             "heading_deg": float(design["heading_deg"])},
+    }
 
 
 def _knot() -> float:
@@ -403,11 +532,14 @@ def _none_if_nan(x):
     return None if math.isnan(x) else x
 
 
-def ship_curves(results) -> list[dict]:
+def ship_curves(results, shown=None) -> list[dict]:
     """Curves against speed and the open-water diagram of every design (vectorised).
 
     Resistance components, motion margins and propeller states come from the model at a
-    grid of speeds of shape (designs, sea states, speeds).
+    grid of speeds of shape (designs, sea states, speeds).  ``shown``: per design, the
+    sea states the curves are drawn for (default: all); the model evaluates every sea
+    state of the route, those not shown at the design speed, and only the shown ones are
+    kept (a climate route's representative sea states, where none is hove to).
     """
     from design import propeller as prop
     from design.seaway import table_froude_number
@@ -416,9 +548,15 @@ def ship_curves(results) -> list[dict]:
     model, ds = results.model, results.dataset
     design = model.design_point()
     n, m = ds.sizes["design"], ds.sizes["sea_state"]
-    v_power = ds["speed_resistance_only_kn"].values * KN
-    v_motion = ds["speed_with_motions_kn"].values * KN
+    if shown is None:
+        shown = [np.arange(m)] * n
+    keep = np.zeros((n, m), bool)
+    for i, js in enumerate(shown):
+        keep[i, np.asarray(js, dtype=int)] = True
     design_speed = ds["design_speed_kn"].values * KN
+    at_design = np.broadcast_to(design_speed[:, None], (n, m))
+    v_power = np.where(keep, ds["speed_resistance_only_kn"].values * KN, at_design)
+    v_motion = np.where(keep, ds["speed_with_motions_kn"].values * KN, at_design)
     floor = model.method.limits.minimum_speed_ms
     # from the speed floor to 2 kn beyond the fastest speed of the design: every operating
     # point lies on the curves, with room to see the trend past it
@@ -460,7 +598,7 @@ def ship_curves(results) -> list[dict]:
                 "attainable_speed_kn": v_power[i, j] / KN,
                 "total_at_attainable_speed_kw": float(np.asarray(res_power["total"])[i, j]
                                                       * v_power[i, j] / 1e3),
-            } for j in range(m)],
+            } for j in shown[i]],
         }
         acc = ["acceleration_rms_over_g"]
         rel = ["relative_motion_rms_over_lbp"]
@@ -481,7 +619,7 @@ def ship_curves(results) -> list[dict]:
                 "attainable_speed_kn": v_power[i, j] / KN,
                 "at_speed_with_motions": {k: float(indices_motion[k][i, j])
                                           for k in indices_motion},
-            } for j in range(m)],
+            } for j in shown[i]],
         }
         pd_, rn = float(design["pitch_ratio"][i]), float(design["reynolds"][i])
         j0 = float(prop.advance_ratio_at_zero_thrust(pd_, p.area_ratio, p.blades, rn))
@@ -510,7 +648,7 @@ def ship_curves(results) -> list[dict]:
                 "rpm": float(np.asarray(op_motion["n"])[i, j]) * 60.0,
                 "propulsive_efficiency": float(np.asarray(op_motion["propulsive_efficiency"])[i, j]),
                 "brake_power_kw": float(np.asarray(op_motion["brake_power"])[i, j]) / 1e3,
-            } for j in range(m)],
+            } for j in shown[i]],
         }
         out.append({"effective_power": ep, "motion_indices": mi, "open_water": open_water})
     return out
@@ -624,15 +762,20 @@ def _overview(study, ships, figure=None) -> Section:
         blocks.append(Paragraph(study["description"]))
     route = study["route"] + (f" ({study['route_description']})" if study["route_description"]
                               else "")
-    blocks.append(Bullets([
-        f"Route: {route}; design sea state H13 = {study['design_h13_m']:.2f} m "
-        f"({study['design_h13_m'] / rf.FT:.2f} ft).",
+    climate = study.get("climate_route")
+    common = [
         f"Seakeeping table: {study['seakeeping_table']}; engine: "
         f"{study['engine'].replace('_', ' ')} (part-load fuel: {study['part_load']}), "
         f"SFC {study['sfc_g_per_kwh']:.0f} g/kWh at full power.",
         f"{study['sea_days_per_year']:g} sea days a year; speed floor "
         f"{study['minimum_speed_kn']:g} kn.",
-    ]))
+    ]
+    if climate:
+        blocks.append(Bullets(_climate_route_items(route, climate) + common))
+    else:
+        blocks.append(Bullets([
+            f"Route: {route}; design sea state H13 = {study['design_h13_m']:.2f} m "
+            f"({study['design_h13_m'] / rf.FT:.2f} ft).", *common]))
     cols = ["ship", "installed power [kW]", "design speed [kn]",
             "route-averaged speed, power only [kn]", "route-averaged speed, with motion limits [kn]",
             "speed lost to the motion limits [kn]", "fuel per sea day [t]", "fuel per year [t]"]
@@ -644,9 +787,28 @@ def _overview(study, ships, figure=None) -> Section:
                      _fmt(a["with_motions"], ".2f"),
                      _fmt(a["resistance_only"] - a["with_motions"], ".2f"),
                      _fmt(s["fuel_t_per_sea_day"], ".1f"), _fmt(s["yearly_fuel_t"], ",.0f")])
-    blocks.append(Table("Summary: route-averaged speed 1/Σ(f/V) over the route's sea states",
-                        cols, rows, align="l" + "r" * (len(cols) - 1)))
-    if figure is not None:
+    caption = ("Summary: route-averaged speed 1/Σ(f/V) over the route's sea states" if not
+               climate else f"Summary: route-averaged speed made good, time-weighted Σ(t c V) "
+               f"over the route's {climate['sea_states']:,} sea states")
+    blocks.append(Table(caption, cols, rows, align="l" + "r" * (len(cols) - 1)))
+    if climate:
+        blocks.append(_speed_setter_table(ships))
+    if figure is not None and climate:
+        blocks.append(figure(
+            "study_speed_h13",
+            "Every ship of the study against significant wave height in head seas, on the "
+            "same axes: one sea state per Hs class, the period most frequent in head seas "
+            "(the representative sea states of the ship sections); the speed at the "
+            "installed power (dotted, open symbols) and with the motion limits (solid / "
+            "dashed). Large open symbols: the motion limit that binds in that sea state. "
+            "The speeds at the other headings are in each ship's polar plot.",
+            rf.designs_speed_against_h13(
+                [{"label": f"ship {name}",
+                  "sea_states": s["representative_sea_states"]["sea_states"]}
+                 for name, s in ships.items()],
+                climate["design_sea_state"]["h13_m"], study["minimum_speed_kn"],
+                "The ships of the study in head seas")))
+    elif figure is not None:
         blocks.append(figure(
             "study_speed_h13",
             "Every ship of the study against significant wave height, on the same axes: the "
@@ -664,6 +826,72 @@ def _overview(study, ships, figure=None) -> Section:
     return Section("Summary", blocks, anchor="summary")
 
 
+def _climate_route_items(route: str, c: dict) -> list[str]:
+    """The bullets that describe a climate route: legs, climates, spectrum, averaging,
+    design sea state (numbers from the payload)."""
+    legs = c["legs"]
+    items = [f"Route: {route}: {len(legs)} leg{'s' if len(legs) > 1 else ''}, "
+             f"{c['sea_states']:,} sea states (Hs class x period x heading) in all."]
+    for leg in legs:
+        headings = ", ".join(f"{h:g}" for h in leg["headings_deg"])
+        source = f" ({leg['climate_source']})" if leg["climate_source"] else ""
+        items.append(
+            f"Leg {leg['name']}: {leg['distance_nm']:,.0f} nm, "
+            f"{100 * leg['time_share']:.1f} % of the time at sea; climate {leg['climate']}"
+            f"{source}: {leg['cells']} cells of Hs by {leg['period']}, Hs "
+            f"{leg['hs_range_m'][0]:g} - {leg['hs_range_m'][1]:g} m, {leg['season']}; wave "
+            f"headings {headings} deg (180 head seas, port and starboard merged)"
+            + ("; the climate's headings mirrored (the return course)"
+               if leg["reversed_headings"] else "") + ".")
+    sp = c["spectrum"]
+    spectrum = ("JONSWAP, peak enhancement gamma " + f"{sp['gamma']:g}" if sp["kind"] == "jonswap"
+                else sp["kind"].replace("_", "-").title())
+    crest = ("long-crested" if c["spreading_s"] is None
+             else f"short-crested, cos^2s spreading with s = {c['spreading_s']:g}")
+    extra = ""
+    if c["heavy_weather"]:
+        hw = c["heavy_weather"]
+        extra += (f"; above Hs {hw['hs_above_m']:g} m seas within {hw['angle_deg']:g} deg of "
+                  f"the bow are taken {hw['angle_deg']:g} deg off the bow")
+    if c["reduction"]:
+        extra += f"; {c['reduction']}"
+    items.append(f"Wave spectrum: {spectrum}, {crest}; the wind with the waves "
+                 f"({c['wind_relation'].replace('_', ' ')}){extra}.")
+    items.append("Averaging: a climate's frequencies are shares of the time at sea, so the "
+                 "route averages are time-weighted speeds made good, Σ(t c V) (t the share of "
+                 "the time in a sea state, c the speed made good per unit speed); hove to, the "
+                 "ship makes no way.")
+    d = c["design_sea_state"]
+    items.append(f"Design sea state (the propeller is selected there): Hs {d['h13_m']:.2f} m, "
+                 f"Tp {d['tp_s']:.1f} s, head seas ({d['heading_deg']:g} deg), the wind ahead.")
+    return items
+
+
+def _speed_setter_table(ships: dict) -> Table:
+    """Per ship, the share of the time at sea in which each motion limit sets the speed,
+    hove to, and no limit (the engine), summing to 100 %."""
+    keys = [d for d in rf.SPEED_SETTERS if d]
+    cols = (["ship", "no limit (engine) [%]"] + [f"{rf.SETTER_LABELS[d]} [%]" for d in keys]
+            + ["total [%]"])
+    rows = []
+    for name, s in ships.items():
+        sh = s["climate"]["time_share_by_speed_setter"]
+        values = [sh["none"]] + [sh[d] for d in keys]
+        rows.append([name] + [_share_text(v) for v in values] + [_fmt(100 * sum(values), ".1f")])
+    return Table("Share of the time at sea by what sets the speed", cols, rows,
+                 align="l" + "r" * (len(cols) - 1),
+                 note="A motion limit binds: the speed is reduced below the speed at the "
+                      "installed power until the limits hold. Hove to: the ship cannot make "
+                      "steerage way (counted there only, whatever limit is exceeded).")
+
+
+def _share_text(share: float) -> str:
+    """A share of the time in %: '0' when none, '<0.01' when some but little."""
+    if share == 0:
+        return "0"
+    return "<0.01" if 100 * share < 0.01 else _fmt(100 * share, ".2f")
+
+
 def _flags(s) -> str:
     flags = []
     if s["table_extrapolated"]:
@@ -678,7 +906,12 @@ def _flags(s) -> str:
 def _ship_sections(name, ship, study, figure) -> list[Section]:
     dp = ship["design_point"]
     c = ship["curves"]
-    sea = ship["sea_states"]
+    climate = study.get("climate_route")
+    # the curves' sea states: every one of a histogram route, a climate route's
+    # representative ones (head seas, one per Hs class)
+    sea = (ship["representative_sea_states"]["sea_states"] if climate
+           else ship["sea_states"])
+    every = "in every sea state" if not climate else "in the representative sea states"
     slug = _slug(name)
     head = Section(f"Ship {name}", level=2, new_page=True, anchor=f"ship-{slug}")
     if ship["particulars"].get("description"):
@@ -687,6 +920,8 @@ def _ship_sections(name, ship, study, figure) -> list[Section]:
         f"Ship {name}: design point (propeller selected in the design sea state)",
         ["quantity [unit]", "value"],
         [["design sea state H13 [m]", _fmt(dp["h13_m"], ".2f")],
+         *([["design sea state Tp [s], head seas",
+             _fmt(climate["design_sea_state"]["tp_s"], ".2f")]] if climate else []),
          ["speed at installed power [kn]", _fmt(dp["speed_kn"], ".2f")],
          ["pitch ratio P/D [-]", _fmt(dp["pitch_ratio"], ".3f")
           + (" (at a bound of the series)" if dp["pitch_ratio_at_bound"] else "")],
@@ -700,7 +935,27 @@ def _ship_sections(name, ship, study, figure) -> list[Section]:
          ["propeller diameter [m]", _fmt(dp["propeller_diameter_m"], ".2f")],
          ["blade Reynolds number at 0.75R [-]", _fmt(c["open_water"]["reynolds_number"], ".3g")]],
         align="lr", row_headers=True))
-    head.blocks.append(Table(
+    if climate:
+        head.blocks += _climate_ship_tables(name, ship)
+    else:
+        head.blocks.append(_sea_state_table(name, sea))
+    head.blocks.append(_averages_table(name, ship, study, climate))
+    if climate:
+        speed_sec = _climate_speed_section(name, ship, dp, study, figure)
+    else:
+        speed_sec = Section(f"Ship {name}: speed in waves", level=3, anchor=f"speed-{slug}")
+        speed_sec.blocks.append(figure(
+            f"{slug}_speed_h13",
+            f"Ship {name}: speed against significant wave height, at the installed power "
+            "(resistance and power only) and after the voluntary speed reduction for the "
+            "motion limits. Open symbols mark the limit that binds in each sea state.",
+            rf.speed_against_h13(sea, dp["h13_m"], study["minimum_speed_kn"],
+                                 f"Ship {name}: speed against H13")))
+    return [head, speed_sec] + _curve_sections(name, ship, dp, c, sea, study, figure, every)
+
+
+def _sea_state_table(name, sea) -> Table:
+    return Table(
         f"Ship {name}: speed in each sea state of the route",
         ["H13 [m]", "H13 [ft]", "share of route [%]", "speed, power only [kn]",
          "speed with motion limits [kn]", "binding limit", "brake power [kW]", "rpm",
@@ -711,51 +966,155 @@ def _ship_sections(name, ship, study, figure) -> list[Section]:
           _fmt(s["brake_power_with_motions_kw"], ",.0f"), _fmt(s["rpm_with_motions"], ".1f"),
           _fmt(s["propulsive_efficiency_with_motions"], ".3f"), _fmt(s["fuel_t_per_day"], ".1f"),
           _flags(s)] for s in sea],
-        align="rrrrrlrrrrl"))
+        align="rrrrrlrrrrl")
+
+
+def _averages_table(name, ship, study, climate) -> Table:
     a, tw = ship["average_speed_kn"], ship["time_weighted_speed_kn"]
-    head.blocks.append(Table(
+    first = (["route-averaged speed 1/Σ(f/V) [kn]", "time-weighted mean speed Σ(f V) [kn]"]
+             if not climate else
+             ["speed made good, time-weighted Σ(t c V) [kn]",
+              "speed through the water, time-weighted Σ(t V) [kn]"])
+    return Table(
         f"Ship {name}: route averages and fuel",
         ["quantity [unit]", "power only", "with motion limits"],
-        [["route-averaged speed 1/Σ(f/V) [kn]", _fmt(a["resistance_only"], ".2f"),
-          _fmt(a["with_motions"], ".2f")],
-         ["time-weighted mean speed Σ(f V) [kn]", _fmt(tw["resistance_only"], ".2f"),
-          _fmt(tw["with_motions"], ".2f")],
+        [[first[0], _fmt(a["resistance_only"], ".2f"), _fmt(a["with_motions"], ".2f")],
+         [first[1], _fmt(tw["resistance_only"], ".2f"), _fmt(tw["with_motions"], ".2f")],
          ["fuel per sea day, route average [t]", "", _fmt(ship["fuel_t_per_sea_day"], ".1f")],
          [f"fuel per year ({study['sea_days_per_year']:g} sea days) [t]", "",
           _fmt(ship["yearly_fuel_t"], ",.0f")]],
-        align="lrr", row_headers=True))
+        align="lrr", row_headers=True)
 
-    speed_sec = Section(f"Ship {name}: speed in waves", level=3, anchor=f"speed-{slug}")
-    speed_sec.blocks.append(figure(
+
+# a climate route's components of the effective power: panels for at most this many of the
+# representative sea states (spread over the Hs classes), so that the figure fits a page
+POWER_PANELS_MAX = 6
+
+
+def _spread_pick(n: int, k: int) -> list[int]:
+    """k indices spread evenly over range(n), the first and last among them."""
+    if n <= k:
+        return list(range(n))
+    return sorted({int(round(x)) for x in np.linspace(0, n - 1, k)})
+
+
+def _climate_ship_tables(name, ship) -> list:
+    """The tables of a ship on a climate route: speed by Hs and heading, and the
+    representative sea states the curves are drawn for."""
+    cl = ship["climate"]
+    headings = list(cl["heading_deg"])
+    rows = []
+    for a, h in enumerate(cl["hs_m"]):
+        rows.append([_fmt(float(h), "g")]
+                    + [_fmt(float(v), ".2f") for v in cl["speed_with_motions_kn"][a]]
+                    + [_share_text(float(cl["hs_share"][a]))])
+    speed_table = Table(
+        f"Ship {name}: speed with the motion limits [kn] by Hs and wave heading, "
+        "time-weighted over the periods and legs",
+        ["Hs [m]"] + [f"{h:g}°" for h in headings] + ["share of the time [%]"], rows,
+        align="r" * (len(headings) + 2),
+        note="Heading 180° head seas, 0° following seas (port and starboard alike). '-': "
+             "no sea state of the climate there.")
+    rep = ship["representative_sea_states"]
+    sea = rep["sea_states"]
+    rep_table = Table(
+        f"Ship {name}: the representative sea states (head seas, one per Hs class) of the "
+        "curves against speed",
+        ["Hs [m]", "Tp [s]", "heading [deg]", "share of the time [%]",
+         "speed, power only [kn]", "speed with motion limits [kn]", "binding limit",
+         "brake power [kW]", "rpm", "eta_D [-]", "fuel [t/day]", "flags"],
+        [[_fmt(s["h13_m"], "g"), _fmt(s["tp_s"], ".2f"), _fmt(s["heading_deg"], "g"),
+          _share_text(s["fraction"]), _fmt(s["speed_resistance_only_kn"], ".2f"),
+          _fmt(s["speed_with_motions_kn"], ".2f"),
+          rf.CRITERION_LABELS.get(s["binding_limit"], s["binding_limit"] or "-"),
+          _fmt(s["brake_power_with_motions_kw"], ",.0f"), _fmt(s["rpm_with_motions"], ".1f"),
+          _fmt(s["propulsive_efficiency_with_motions"], ".3f"),
+          _fmt(s["fuel_t_per_day"], ".1f"), _flags(s)] for s in sea],
+        align="rrrrrrlrrrrl",
+        note=f"Chosen: {rep['method']}."
+             + (" Hove to (skipped): Hs " + ", ".join(f"{h:g}" for h in
+                                                   rep["hove_to_skipped_hs_m"]) + " m."
+                if rep["hove_to_skipped_hs_m"] else
+                " In none of them is the ship hove to.")
+             + " Share of the time: of that one sea state (period, heading, leg).")
+    return [speed_table, rep_table]
+
+
+def _climate_speed_section(name, ship, dp, study, figure) -> Section:
+    """Speed in waves on a climate route: the polar plot, the map of what sets the speed,
+    and the speed against Hs in the representative head-sea states."""
+    slug = _slug(name)
+    cl = ship["climate"]
+    sec = Section(f"Ship {name}: speed in waves", level=3, anchor=f"speed-{slug}")
+    sec.blocks.append(figure(
+        f"{slug}_speed_polar",
+        f"Ship {name}: attainable speed against the wave heading, one curve per Hs class "
+        "(time-weighted over the periods and legs); head seas at the top, following seas at "
+        "the bottom, starboard at the right and port mirrored at the left (the responses "
+        "are the same). Solid: with the motion limits; dashed: at the installed power "
+        "(resistance and power only), seen apart only where a limit reduces the speed. "
+        "Markers: where a motion limit (or heaving to) sets the speed most of the time.",
+        rf.speed_polar(cl, f"Ship {name}: speed with the motion limits [kn]")))
+    sec.blocks.append(figure(
+        f"{slug}_binding_map",
+        f"Ship {name}: which limit binds where. Each cell (Hs class by wave heading) is "
+        "coloured by what sets the speed for most of its time (the engine alone, a motion "
+        "limit, or hove to); the number is the share of the cell's time in which a motion "
+        "limit binds or the ship is hove to [%] (blank: never). At the right: the share of "
+        "the time at sea in each Hs class.",
+        rf.binding_limit_map(cl, f"Ship {name}: what sets the speed, by Hs and heading")))
+    sec.blocks.append(figure(
         f"{slug}_speed_h13",
-        f"Ship {name}: speed against significant wave height, at the installed power "
-        "(resistance and power only) and after the voluntary speed reduction for the motion "
-        "limits. Open symbols mark the limit that binds in each sea state.",
-        rf.speed_against_h13(sea, dp["h13_m"], study["minimum_speed_kn"],
-                             f"Ship {name}: speed against H13")))
+        f"Ship {name}: speed against significant wave height in head seas (the "
+        "representative sea states: one per Hs class, the period most frequent in head "
+        "seas), at the installed power (resistance and power only) and after the voluntary "
+        "speed reduction for the motion limits. Open symbols mark the limit that binds in "
+        "each sea state, crosses where the limits are exceeded even at the speed floor. The "
+        "period changes from one Hs class to the next (see the table of the representative "
+        "sea states), hence the kinks.",
+        rf.speed_against_h13(ship["representative_sea_states"]["sea_states"], dp["h13_m"],
+                             study["minimum_speed_kn"],
+                             f"Ship {name}: speed against Hs in head seas", annotate=False)))
+    return sec
 
+
+def _curve_sections(name, ship, dp, c, sea, study, figure, every) -> list[Section]:
+    """Effective power, motion indices and propeller against speed in the sea states
+    ``sea`` (a climate route's representative ones)."""
+    slug = _slug(name)
+    climate = study.get("climate_route")
     power_sec = Section(f"Ship {name}: effective power", level=3, anchor=f"power-{slug}")
     ep = c["effective_power"]
     power_sec.blocks.append(figure(
         f"{slug}_effective_power",
-        f"Ship {name}: effective power P_E = R_T V against speed in every sea state (calm "
+        f"Ship {name}: effective power P_E = R_T V against speed {every} (calm "
         "water, fouling, wind and added resistance in waves), the calm-water curve, and the "
         f"traditional design allowance of {100 * ep['margin']:.0f} % on it. Markers: the speed "
         "attainable at the installed power. Hatched: speeds outside the seakeeping table's "
         "Froude-number range (added resistance extrapolated).",
-        rf.effective_power(ep, sea, f"Ship {name}: effective power")))
+        rf.effective_power(ep, sea, f"Ship {name}: effective power",
+                           legend_title="sea state, head seas (marker: speed attainable at "
+                           "the installed power)" if climate else None)))
+    panels, ep_panels = sea, ep
+    if climate and len(sea) > POWER_PANELS_MAX:
+        pick = _spread_pick(len(sea), POWER_PANELS_MAX)
+        panels = [sea[k] for k in pick]
+        ep_panels = {**ep, "sea_states": [ep["sea_states"][k] for k in pick]}
     power_sec.blocks.append(figure(
         f"{slug}_power_components",
-        f"Ship {name}: the components of the effective power, stacked, in each sea state; "
-        f"dashed: calm water x {1 + ep['margin']:.2f}; dotted: speed attainable at the "
+        f"Ship {name}: the components of the effective power, stacked, in each sea state"
+        + (f" (head seas; {len(panels)} of the {len(sea)} representative sea states, spread "
+           "over the Hs classes)" if panels is not sea else "")
+        + f"; dashed: calm water x {1 + ep['margin']:.2f}; dotted: speed attainable at the "
         "installed power.",
-        rf.power_components(ep, sea, f"Ship {name}: components of the effective power")))
+        rf.power_components(ep_panels, panels,
+                            f"Ship {name}: components of the effective power")))
 
     motion_sec = Section(f"Ship {name}: motion limits", level=3, anchor=f"motions-{slug}")
     ml = study["motion_limits"]
     motion_sec.blocks.append(figure(
         f"{slug}_motion_indices",
-        f"Ship {name}: the four motion indices against speed in every sea state, each curve "
+        f"Ship {name}: the four motion indices against speed {every}, each curve "
         "up to the speed attainable in its sea state; markers: the speed kept with the limits. "
         f"Limits: crew {ml['crew_rms_acceleration_station15_g']:g} g RMS at station 15; cargo "
         f"{ml['cargo_tenth_highest_acceleration_g']:g} g average of the 1/10 highest "
@@ -772,7 +1131,7 @@ def _ship_sections(name, ship, study, figure) -> list[Section]:
         f"Ship {name}: open-water diagram of the selected Wageningen B{ow['blades']}."
         f"{round(100 * ow['area_ratio'])} propeller, P/D {ow['pitch_ratio']:.3f}, at the design "
         f"point's blade Reynolds number {ow['reynolds_number']:.3g}; the design point and the "
-        "operating point in every sea state (at the speed kept with the motion limits).",
+        f"operating point {every} (at the speed kept with the motion limits).",
         rf.open_water_diagram(ow, sea, f"Ship {name}: B{ow['blades']}."
                               f"{round(100 * ow['area_ratio'])}, P/D {ow['pitch_ratio']:.3f}")))
     d = ow["design_point"]
@@ -787,7 +1146,7 @@ def _ship_sections(name, ship, study, figure) -> list[Section]:
         f"Ship {name}: propeller operating points",
         ["point", "H13 [m]", "speed [kn]", "J [-]", "K_T [-]", "10 K_Q [-]", "eta_0 [-]",
          "rpm", "eta_D [-]"], rows, align="lrrrrrrrr"))
-    return [head, speed_sec, power_sec, motion_sec, prop_sec]
+    return [power_sec, motion_sec, prop_sec]
 
 
 def _method_section(study) -> Section:
@@ -804,8 +1163,13 @@ def _method_section(study) -> Section:
         "Reynolds-number correction, pitch selected for the highest eta_0 in the design sea "
         "state; w and t at the design point, kept in every sea state.",
         "Speed in each sea state: where the engine reaches its limit; then reduced until the "
-        "four motion limits hold (never below the speed floor). Route-averaged speed: "
-        "1/Σ(f/V), f the share of the route in each sea state.",
+        "four motion limits hold (never below the speed floor). "
+        + ("Route-averaged speed: 1/Σ(f/V), f the share of the route in each sea state."
+           if not study.get("climate_route") else
+           "Route-averaged speed made good: Σ(t c V), t the share of the time at sea in "
+           "each sea state, c the speed made good per unit speed; a ship that cannot make "
+           "steerage way is hove to (speed 0). Sea states: the statistics of each (Hs, Tp, "
+           "heading) from the table of transfer functions."),
         "Motion indices: narrow-band Gaussian statistics with the spectral broadness "
         f"{study['motion_limits']['spectral_broadness']:g} (Ochi 1964).",
         "Table extrapolation: values beyond the seakeeping table are extrapolated linearly "
