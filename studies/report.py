@@ -1020,18 +1020,19 @@ def _climate_ship_tables(name, ship) -> list:
     rep_table = Table(
         f"Ship {name}: the representative sea states (head seas, one per Hs class) of the "
         "curves against speed",
-        ["Hs [m]", "Tp [s]", "heading [deg]", "share of the time [%]",
+        ["Hs [m]", "Tp [s]", "share of the time [%]",
          "speed, power only [kn]", "speed with motion limits [kn]", "binding limit",
          "brake power [kW]", "rpm", "eta_D [-]", "fuel [t/day]", "flags"],
-        [[_fmt(s["h13_m"], "g"), _fmt(s["tp_s"], ".2f"), _fmt(s["heading_deg"], "g"),
+        [[_fmt(s["h13_m"], "g"), _fmt(s["tp_s"], ".2f"),
           _share_text(s["fraction"]), _fmt(s["speed_resistance_only_kn"], ".2f"),
           _fmt(s["speed_with_motions_kn"], ".2f"),
           rf.CRITERION_LABELS.get(s["binding_limit"], s["binding_limit"] or "-"),
           _fmt(s["brake_power_with_motions_kw"], ",.0f"), _fmt(s["rpm_with_motions"], ".1f"),
           _fmt(s["propulsive_efficiency_with_motions"], ".3f"),
           _fmt(s["fuel_t_per_day"], ".1f"), _flags(s)] for s in sea],
-        align="rrrrrrlrrrrl",
-        note=f"Chosen: {rep['method']}."
+        align="rrrrrlrrrrl",
+        note=(f"Heading {sea[0]['heading_deg']:g}° in all. " if sea else "")
+             + f"Chosen: {rep['method']}."
              + (" Hove to (skipped): Hs " + ", ".join(f"{h:g}" for h in
                                                    rep["hove_to_skipped_hs_m"]) + " m."
                 if rep["hove_to_skipped_hs_m"] else

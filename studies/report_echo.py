@@ -166,13 +166,19 @@ def _note(path, given, matches) -> str:
 
 def flatten(table: dict, prefix: str = "") -> list[dict]:
     """Rows {"section", "key", "value", "unit"} of a TOML table, nested tables flattened
-    to dotted sections; a range table {min, max, n} or {values} is one row."""
+    to dotted sections (an array of tables to numbered ones, ``route.legs[1]``); a range
+    table {min, max, n} or {values} is one row."""
     rows = []
     for key, value in table.items():
         if value is None or value == "":
             continue
         if isinstance(value, dict) and not _is_range(value):
             rows += flatten(value, f"{prefix}{key}.")
+            continue
+        if isinstance(value, list) and value and all(isinstance(v, dict) for v in value):
+            # an array of tables ([[route.legs]]): one section per table, numbered from 1
+            for k, item in enumerate(value, start=1):
+                rows += flatten(item, f"{prefix}{key}[{k}].")
             continue
         rows.append({"section": prefix.rstrip(".") or "(top)", "key": str(key),
                      "value": value, "unit": unit_of_key(key)})

@@ -748,6 +748,7 @@ def hs_class_style(j: int, m: int) -> dict:
 
 
 POLAR_STEP_DEG = 2.0  # the curves between the computed headings: linear in the heading
+POLAR_CURVE_GID = "speed-with-motions"  # gid of the polar plot's curves (one per Hs class)
 
 
 def _mirrored(heading_deg, values):
@@ -797,7 +798,7 @@ def speed_polar(polar: dict, title: str) -> Figure:
             t, r = _mirrored(heading, vp[j])
             ax.plot(t, r, color=colour, linestyle=(0, (3, 2)), linewidth=1.0, alpha=0.8)
             t, r = _mirrored(heading, vm[j])
-            ax.plot(t, r, color=colour, linewidth=1.7)
+            ax.plot(t, r, color=colour, linewidth=1.7, gid=f"{POLAR_CURVE_GID}-{hs[j]:g}")
         shown = []
         for j in range(m):
             for k, h in enumerate(heading):

@@ -1,0 +1,262 @@
+"""Design report of a climate route (issue 12, item 9): the per-sea-state curves drawn for
+the representative head-sea states only (one per Hs class), the polar plot of attainable
+speed with one curve per Hs class, the map and table of what sets the speed (shares adding
+up to 100 %), the route's text; and the 1972 histogram report keeping its figures.
+
+Built on a tiny table of transfer functions made here (the shipped one is a local build
+that CI does not have): 8 hulls around L/B 7, B/T 3, CB 0.65 (the 1972 ships), Fn 0 ... 0.3.
+"""
+
+import json
+import re
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import studies.report as report_module
+from conftest import write_study
+from studies import report_figures as rf
+from studies.evaluate import evaluate_study
+from studies.report import (Figure, representative_sea_states, study_payload,
+                            study_sections, write_report)
+
+STUDY_1972 = Path(__file__).resolve().parents[1] / "studies" / "chryssostomidis_1972.toml"
+PER_SEA_STATE_FIGURES = ("speed_h13", "effective_power", "power_components",
+                         "motion_indices", "open_water")
+CLIMATE_FIGURES = ("speed_polar", "binding_map")
+
+# A small scatter diagram (Hs by Tz) with headings every 60 deg (folded: 0, 60, 120, 180)
+HS_M = [1.5, 3.5, 5.5, 8.5]
+CLIMATE = """\
+name = "small_test_climate"
+source = "made up for the test"
+hs_m = [1.5, 3.5, 5.5, 8.5]
+tz_s = [6.5, 8.5, 10.5]
+total = 100
+frequency = [
+  [20.0, 15.0, 2.0],
+  [6.0, 22.0, 10.0],
+  [0.0, 8.0, 10.0],
+  [0.0, 2.0, 5.0],
+]
+[headings]
+distribution = "all"
+step_deg = 60.0
+"""
+
+
+@pytest.fixture(autouse=True)
+def _no_pdf(monkeypatch):
+    """PDF printing is test_report's business; here it only costs time."""
+    monkeypatch.setattr(report_module, "find_chromium", lambda: None)
+
+
+@pytest.fixture(scope="module")
+def study_file(tmp_path_factory):
+    """The 1972 ships on a two-leg climate route, on a tiny transfer table."""
+    from seakeeping_tables.build import GridSettings, build_transfer
+
+    base = tmp_path_factory.mktemp("climate_report")
+    table = build_transfer(GridSettings(lb=(6.5, 7.5), bt=(2.5, 3.5), cb=(0.6, 0.7),
+                                        froude=(0.0, 0.1, 0.2, 0.3)),
+                           workers=1, progress=False)
+    table_path = base / "tiny_transfer.npz"
+    table.save(table_path)
+    climate_path = base / "small_climate.toml"
+    climate_path.write_text(CLIMATE)
+    raw = tomllib.loads(STUDY_1972.read_text())
+    raw.pop("variants")
+    raw["study"].update(seakeeping_table=str(table_path), allow_extrapolation=False)
+    raw["route"] = {
+        "name": "test_route", "description": "two legs in a small scatter diagram",
+        "spectrum": "jonswap", "jonswap_gamma": 3.3,
+        "legs": [{"name": "out", "distance_nm": 3000.0, "climate": str(climate_path)},
+                 {"name": "home", "distance_nm": 3000.0, "climate": str(climate_path),
+                  "reversed_headings": True}]}
+    return write_study(base / "climate_study.toml", raw)
+
+
+@pytest.fixture(scope="module")
+def results(study_file):
+    return evaluate_study(study_file)
+
+
+@pytest.fixture(scope="module")
+def written(results, study_file, tmp_path_factory):
+    out = tmp_path_factory.mktemp("climate_report_out")
+    mp = pytest.MonkeyPatch()
+    mp.setattr(report_module, "find_chromium", lambda: None)
+    try:
+        write_report(results, out, study=study_file)
+    finally:
+        mp.undo()
+    return out, json.loads((out / "report.json").read_text())
+
+
+def test_the_route_is_a_climate_route(results):
+    ds = results.dataset
+    assert ds.attrs["averaging"] == "time"
+    assert sorted(np.unique(ds["h13_m"].values)) == HS_M
+    assert sorted(np.unique(ds["heading_deg"].values)) == [0.0, 60.0, 120.0, 180.0]
+
+
+def test_the_figures_exist(written):
+    out, payload = written
+    names = {p.stem for p in (out / "figures").glob("*.png")}
+    expected = {"study_speed_h13"} | {f"{ship}_{f}" for ship in ("A", "B")
+                                      for f in PER_SEA_STATE_FIGURES + CLIMATE_FIGURES}
+    assert names == expected
+    md = (out / "report.md").read_text()
+    for name in expected:
+        assert f"figures/{name}.png" in md
+    assert sorted(f"figures/{n}.png" for n in expected) == payload["report"]["figure_files"]
+
+
+def test_curves_drawn_for_the_representative_head_sea_states(results, written):
+    """One sea state per Hs class, head seas, its most frequent period; no hove-to one."""
+    _, payload = written
+    ds = results.dataset
+    fraction, hs, tp = ds["fraction"].values, ds["h13_m"].values, ds["tp_s"].values
+    head = ds["heading_deg"].values == 180.0
+    for i, name in enumerate(("A", "B")):
+        ship = payload["ships"][name]
+        rep = ship["representative_sea_states"]
+        index = rep["sea_state_index"]
+        assert len(index) + len(rep["hove_to_skipped_hs_m"]) == len(HS_M)
+        assert [s["heading_deg"] for s in rep["sea_states"]] == [180.0] * len(index)
+        assert not ds["hove_to"].values[i, index].any()
+        for j in index:  # the most frequent period of the class in head seas
+            cls = head & (hs == hs[j])
+            periods = np.unique(tp[cls])
+            weights = [fraction[cls & (tp == p)].sum() for p in periods]
+            assert tp[j] == periods[int(np.argmax(weights))]
+        curves = ship["curves"]
+        for key in ("effective_power", "motion_indices", "open_water"):
+            assert [s["h13_m"] for s in curves[key]["sea_states"]] == \
+                [float(hs[j]) for j in index]
+        # the curves' operating points are the evaluated ones of those sea states
+        got = [s["speed_kn"] for s in curves["open_water"]["sea_states"]]
+        assert got == pytest.approx(ds["speed_with_motions_kn"].values[i, index], rel=1e-12)
+
+
+def test_hove_to_sea_states_are_skipped(results):
+    ds = results.dataset.copy(deep=True)
+    shown, skipped = representative_sea_states(ds, 0)
+    assert skipped == []
+    hove = ds["hove_to"].values.copy()
+    hove[0, shown[-1]] = True
+    ds["hove_to"] = (("design", "sea_state"), hove)
+    shown2, skipped2 = representative_sea_states(ds, 0)
+    assert shown2 == shown[:-1]
+    assert skipped2 == [float(ds["h13_m"].values[shown[-1]])]
+
+
+def test_polar_plot_one_curve_per_hs_class(written):
+    _, payload = written
+    for name in ("A", "B"):
+        cl = payload["ships"][name]["climate"]
+        assert cl["hs_m"] == HS_M
+        assert np.shape(cl["speed_with_motions_kn"]) == (len(HS_M), 4)
+        fig = rf.speed_polar(cl, f"ship {name}")
+        lines = [ln for ln in fig.axes[0].get_lines()
+                 if str(ln.get_gid()).startswith(rf.POLAR_CURVE_GID)]
+        assert len(lines) == len(HS_M)
+        legend_labels = [t.get_text() for t in fig.legends[0].get_texts()]
+        assert [lab.split(" m ")[0] for lab in legend_labels] == [f"Hs {h:g}" for h in HS_M]
+        # both sides drawn: head seas at the top, following seas at both ends
+        theta = lines[0].get_xdata()
+        assert theta.min() == pytest.approx(-np.pi) and theta.max() == pytest.approx(np.pi)
+
+
+def test_polar_speeds_are_the_time_weighted_cell_means(results, written):
+    """As `seadesign evaluate` prints them: over the periods and legs of each cell."""
+    _, payload = written
+    ds = results.dataset
+    f = ds["fraction"].values
+    cl = payload["ships"]["B"]["climate"]
+    v = ds["speed_with_motions_kn"].values[1]
+    for a, h in enumerate(cl["hs_m"]):
+        for b, mu in enumerate(cl["heading_deg"]):
+            sel = (ds["h13_m"].values == h) & (ds["heading_deg"].values == mu)
+            assert cl["speed_with_motions_kn"][a][b] == pytest.approx(
+                np.sum(v[sel] * f[sel]) / f[sel].sum(), rel=1e-12)
+
+
+def test_binding_limit_shares_add_up_to_100_percent(results, written):
+    out, payload = written
+    ds = results.dataset
+    f = ds["fraction"].values
+    for i, name in enumerate(("A", "B")):
+        shares = payload["ships"][name]["climate"]["time_share_by_speed_setter"]
+        assert set(shares) == {"none", "acceleration_crew", "acceleration_cargo",
+                               "deck_wetness", "slamming", "hove_to"}
+        assert sum(shares.values()) == pytest.approx(1.0, abs=1e-12)
+        hove = ds["hove_to"].values[i]
+        binding = ds["binding_limit"].values[i]
+        assert shares["hove_to"] == pytest.approx(float(ds["time_share_hove_to"][i]), abs=1e-15)
+        assert shares["none"] == pytest.approx(f[(binding == "") & ~hove].sum() / f.sum())
+        assert shares["deck_wetness"] == pytest.approx(
+            f[(binding == "deck_wetness") & ~hove].sum() / f.sum())
+    # the text's table: one row per ship, its total 100.0 %
+    md = (out / "report.md").read_text()
+    table = md.split("**Share of the time at sea by what sets the speed**")[1]
+    rows = [r for r in table.splitlines() if r.startswith("| A ") or r.startswith("| B ")][:2]
+    assert len(rows) == 2
+    for row in rows:
+        assert row.rstrip(" |").endswith("100.0")
+    # the map: every (Hs, heading) cell has what sets the speed most of the time there
+    cl = payload["ships"]["A"]["climate"]
+    assert all(d in rf.SPEED_SETTERS for row in cl["dominant"] for d in row)
+    fig = rf.binding_limit_map(cl, "map")
+    assert fig.legends and fig.axes[0].get_ylabel().endswith("[m]")
+
+
+def test_route_text(results, written):
+    out, payload = written
+    md = (out / "report.md").read_text()
+    c = payload["study"]["climate_route"]
+    assert [leg["name"] for leg in c["legs"]] == ["out", "home"]
+    assert sum(leg["time_share"] for leg in c["legs"]) == pytest.approx(1.0)
+    for text in ("Leg out: 3,000 nm, 50.0 % of the time at sea; climate small_test_climate",
+                 "Leg home:", "the climate's headings mirrored", "JONSWAP, peak enhancement "
+                 "gamma 3.3", "time-weighted speeds made good", "hove to",
+                 f"{c['sea_states']:,} sea states"):
+        assert text in md, text
+    d = c["design_sea_state"]
+    assert d["h13_m"] == pytest.approx(results.dataset.attrs["design_h13_m"])
+    assert f"Design sea state (the propeller is selected there): Hs {d['h13_m']:.2f} m, " \
+           f"Tp {d['tp_s']:.1f} s, head seas" in md
+    assert "Summary: route-averaged speed made good, time-weighted" in md
+    ds = results.dataset
+    for name in ("A", "B"):
+        avg = float(ds["average_speed_with_motions_kn"].sel(design=name))
+        assert re.search(rf"\| {name} \|[^\n]*\| {avg:.2f} \|", md)
+    # the per-sea-state table of a histogram route is not there: the climate's tables are
+    assert "speed in each sea state of the route" not in md
+    assert "by Hs and wave heading" in md and "the representative sea states" in md
+
+
+def test_1972_report_keeps_its_per_sea_state_figures():
+    """The head-sea 1972 histogram: figures of every sea state, no climate figures."""
+    results = evaluate_study(STUDY_1972)
+    payload = study_payload(results)
+    drawn = []
+
+    def figure(name, caption, fig):  # the figures drawn, not printed to PNG (test_report does)
+        drawn.append((name, fig))
+        return Figure(name, caption, b"")
+
+    study_sections(payload, figure)
+    assert {name for name, _ in drawn} == {"study_speed_h13"} | {
+        f"{s}_{f}" for s in ("A", "B") for f in PER_SEA_STATE_FIGURES}
+    m = results.dataset.sizes["sea_state"]
+    for ship in payload["ships"].values():
+        assert "climate" not in ship and "representative_sea_states" not in ship
+        for key in ("effective_power", "motion_indices", "open_water"):
+            assert len(ship["curves"][key]["sea_states"]) == m
+    assert "climate_route" not in payload["study"]
+    # every sea state's curve on the effective-power figure: calm water, x 1.25, m curves
+    power = dict(drawn)["A_effective_power"]
+    assert len(power.axes[0].get_lines()) == 2 + 2 * m  # each curve and its marker
