@@ -471,6 +471,7 @@ def climate_route_payload(route, ds) -> dict:
             "hs_range_m": [float(c.hs_m.min()), float(c.hs_m.max())],
             "cells": int(np.count_nonzero(c.frequency.sum(axis=0))),
             "season": leg.season or "all year", "reversed_headings": leg.reversed_headings,
+            "wind_given": c.wind_speed_ms is not None,
             "headings_deg": headings.heading_deg, "heading_probability": headings.probability,
             "sea_states": int(np.count_nonzero(leg_of == leg.name))})
     design = route.design_sea_state(ds.attrs["design_h13_m"])
@@ -826,6 +827,10 @@ def _overview(study, ships, figure=None) -> Section:
     return Section("Summary", blocks, anchor="summary")
 
 
+WIND_RELATIONS = {"pierson_moskowitz_1964_19.5m": "Pierson & Moskowitz 1964, wind at 19.5 m",
+                  "pierson_moskowitz_1964_10m": "Pierson & Moskowitz 1964, wind at 10 m"}
+
+
 def _climate_route_items(route: str, c: dict) -> list[str]:
     """The bullets that describe a climate route: legs, climates, spectrum, averaging,
     design sea state (numbers from the payload)."""
@@ -855,8 +860,13 @@ def _climate_route_items(route: str, c: dict) -> list[str]:
                   f"the bow are taken {hw['angle_deg']:g} deg off the bow")
     if c["reduction"]:
         extra += f"; {c['reduction']}"
-    items.append(f"Wave spectrum: {spectrum}, {crest}; the wind with the waves "
-                 f"({c['wind_relation'].replace('_', ' ')}){extra}.")
+    relation = WIND_RELATIONS.get(c["wind_relation"], c["wind_relation"])
+    given = [leg["name"] for leg in legs if leg["wind_given"]]
+    wind = (f"its speed that of the fully developed sea of each Hs ({relation})" if not given
+            else f"its speed as the climate gives it on leg(s) {', '.join(given)}, else that "
+            f"of the fully developed sea of each Hs ({relation})")
+    items.append(f"Wave spectrum: {spectrum}, {crest}; the wind with the waves, {wind}"
+                 f"{extra}.")
     items.append("Averaging: a climate's frequencies are shares of the time at sea, so the "
                  "route averages are time-weighted speeds made good, Σ(t c V) (t the share of "
                  "the time in a sea state, c the speed made good per unit speed); hove to, the "
@@ -1054,7 +1064,9 @@ def _climate_speed_section(name, ship, dp, study, figure) -> Section:
         "the bottom, starboard at the right and port mirrored at the left (the responses "
         "are the same). Solid: with the motion limits; dashed: at the installed power "
         "(resistance and power only), seen apart only where a limit reduces the speed. "
-        "Markers: where a motion limit (or heaving to) sets the speed most of the time.",
+        "Markers: where a motion limit (or heaving to) sets the speed most of the time. "
+        "Computed at the headings " + ", ".join(f"{h:g}" for h in cl["heading_deg"])
+        + " deg; the curves are linear in the heading between them.",
         rf.speed_polar(cl, f"Ship {name}: speed with the motion limits [kn]")))
     sec.blocks.append(figure(
         f"{slug}_binding_map",

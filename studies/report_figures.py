@@ -866,7 +866,7 @@ def binding_limit_map(cells: dict, title: str) -> Figure:
     cmap = mpl.colors.ListedColormap([SETTER_COLOURS[d] for d in SPEED_SETTERS])
     norm = mpl.colors.BoundaryNorm(np.arange(len(SPEED_SETTERS) + 1) - 0.5, cmap.N)
     with mpl.rc_context(STYLE):
-        fig = _figure(PAGE_WIDTH_IN, 1.9 + 0.24 * hs.size)
+        fig = _figure(PAGE_WIDTH_IN, max(4.2, 1.9 + 0.24 * hs.size))
         ax = fig.add_subplot()
         ax.pcolormesh(np.arange(heading.size + 1) - 0.5, np.arange(hs.size + 1) - 0.5,
                       np.ma.masked_invalid(code), cmap=cmap, norm=norm, edgecolors="white",
@@ -897,7 +897,7 @@ def binding_limit_map(cells: dict, title: str) -> Figure:
                          [f"{100 * f:.1f}" if 100 * f >= 0.05 else "<0.05"
                           for f in cells["hs_share"]])
         right.tick_params(length=0, labelsize=8.5)
-        right.set_ylabel("share of the time at sea in the Hs class [%]")
+        right.set_ylabel("share of the time at sea\nin the Hs class [%]")
         ax.set_title(title)
         present = {d for row in dominant for d in row if d is not None}
         handles = [mpl.patches.Patch(facecolor=SETTER_COLOURS[d], edgecolor="0.5",
