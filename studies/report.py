@@ -1151,10 +1151,11 @@ def _curve_sections(name, ship, dp, c, sea, study, figure, every) -> list[Sectio
     rows = [["design point", _fmt(dp["h13_m"], ".2f"), _fmt(dp["speed_kn"], ".2f"),
              _fmt(d["advance_ratio"], ".3f"), _fmt(d["kt"], ".4f"), _fmt(d["ten_kq"], ".4f"),
              _fmt(d["eta0"], ".3f"), _fmt(d["rpm"], ".1f"), _fmt(dp["propulsive_efficiency"], ".3f")]]
-    rows += [["sea state", _fmt(p["h13_m"], ".2f"), _fmt(p["speed_kn"], ".2f"),
+    # a climate route's representative sea states are named by Hs and Tp
+    rows += [[s.get("label") or "sea state", _fmt(p["h13_m"], ".2f"), _fmt(p["speed_kn"], ".2f"),
               _fmt(p["advance_ratio"], ".3f"), _fmt(p["kt"], ".4f"), _fmt(p["ten_kq"], ".4f"),
               _fmt(p["eta0"], ".3f"), _fmt(p["rpm"], ".1f"), _fmt(p["propulsive_efficiency"], ".3f")]
-             for p in ow["sea_states"]]
+             for s, p in zip(sea, ow["sea_states"])]
     prop_sec.blocks.append(Table(
         f"Ship {name}: propeller operating points",
         ["point", "H13 [m]", "speed [kn]", "J [-]", "K_T [-]", "10 K_Q [-]", "eta_0 [-]",
