@@ -26,6 +26,13 @@ curves against speed are evaluated with the ship model's own relations
 (:meth:`design.ship_model.ShipModel.operating_point`, :meth:`~design.ship_model.ShipModel.margins`, the B-series open-water
 functions): the report computes no physics of its own.
 
+A climate route (``[[route.legs]]``, thousands of sea states: Hs class x period x heading)
+is reported by Hs and heading: per ship the polar plot of attainable speed (one curve per Hs
+class), the map of what sets the speed in each (Hs, heading) cell, the share of the time
+each motion limit binds, and the route's legs, climates, spectrum and time averaging.  Its
+curves against speed are drawn for the representative sea states only
+(:func:`representative_sea_states`: head seas, one per Hs class, hove-to ones skipped).
+
 A sweep frame needs the columns ``feasible`` (bool), ``violations`` (text such as
 ``"stability(-0.31 m); draft(-0.5 m)"``, empty when feasible),
 ``average_speed_with_motions_kn``, a criterion column, and any of the design variables
