@@ -793,12 +793,14 @@ def speed_polar(polar: dict, title: str) -> Figure:
         ax.set_theta_zero_location("N")
         ax.set_theta_direction(-1)  # clockwise: starboard at the right
         ax.set_thetalim(-np.pi, np.pi)
+        few = heading.size < 3  # a line through one or two headings says little: dots too
         for j in range(m):
             colour = hs_class_style(j, m)["color"]
             t, r = _mirrored(heading, vp[j])
             ax.plot(t, r, color=colour, linestyle=(0, (3, 2)), linewidth=1.0, alpha=0.8)
             t, r = _mirrored(heading, vm[j])
-            ax.plot(t, r, color=colour, linewidth=1.7, gid=f"{POLAR_CURVE_GID}-{hs[j]:g}")
+            ax.plot(t, r, color=colour, linewidth=1.7, gid=f"{POLAR_CURVE_GID}-{hs[j]:g}",
+                    marker="o" if few else None, markersize=4)
         shown = []
         for j in range(m):
             for k, h in enumerate(heading):
