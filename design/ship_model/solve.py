@@ -104,8 +104,11 @@ class ShipModel:
                 j_motion = self._advance_ratio_with_motions(design, v_power, v_motion,
                                                             j_power)
             brake = self._brake_power(design, v_motion, j_motion)
-            # hove to: no way made good, the engine at its service power
+            # hove to: no way made good, the engine at its service power, no limit binding
+            # (the sea state counts in its own share, time_share_hove_to)
             v_power, v_motion = (np.where(hove_to, 0.0, v) for v in (v_power, v_motion))
+            binding = np.where(hove_to, -1, binding)
+            violated = violated & ~hove_to
             brake = np.where(hove_to, self.service_power[:, None], brake)
             fuel, fuel_flag = fuel_rate_kg_s(self.engine, brake, self.power[:, None])
             # a design every solve accepted must have finite figures: anything else is
