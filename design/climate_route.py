@@ -46,7 +46,7 @@ __all__ = ["Leg", "HeavyWeatherPolicy", "ClimateRoute"]
 DEFAULT_WIND_RELATION = "pierson_moskowitz_1964_19.5m"
 # The climate reduction for sweeps (ClimateRoute.reduced): the period distribution of each
 # Hs class in two parts of equal probability.  On the best design of
-# studies/ny_rotterdam_liner_north_atlantic.toml the average speed is 0.12 % above the full
+# studies/ny_rotterdam_liner_north_atlantic.toml the average speed is 0.13 % above the full
 # climate's with two parts (476 sea states for 2,758), 0.49 % with one (the row's mean).
 REDUCED_PERIODS_PER_CLASS = 2
 
