@@ -201,15 +201,9 @@ def transfer_with_added_resistance(transfer, method: str, box: dict | None = Non
     block[..., column] = per_wave
     values[index] = block
     label = {"snnm": "SNNM", "table_with_reflection": "table + reflection"}[method]
-    out = type(transfer)(values, axes=axes, omega=transfer.omega,
-                         integration_omega=transfer.integration_omega,
-                         columns=transfer.columns, lwl_over_lbp=transfer.lwl_over_lbp,
-                         relative_velocity_cutoff=transfer.relative_velocity_cutoff,
-                         zero_encounter_band=transfer.zero_encounter_band,
-                         lewis_clipped_stations=transfer.lewis_clipped_stations,
-                         provenance={**transfer.provenance, "added_resistance": label},
-                         name=f"{transfer.name} (added resistance: {label})")
-    return out
+    return transfer.with_values(values, provenance={**transfer.provenance,
+                                                    "added_resistance": label},
+                                name=f"{transfer.name} (added resistance: {label})")
 
 
 @functools.lru_cache(maxsize=8)

@@ -43,7 +43,7 @@ __all__ = ["ClimateStatistics", "LBP_LATTICE_RATIO"]
 HULL_AXES = TRANSFER_AXES[:3]
 # LBP lattice: 2 % apart.  Between two lattice lengths the statistics of the IACS sea
 # states (JONSWAP, all headings, Series 60 CB 0.65 at Fn 0.1 - 0.25) depart from the exact
-# ones by at most 0.05 % (tests/test_climate_statistics.py measures it).
+# ones by at most 0.05 % (tests/test_climate_route.py measures it).
 LBP_LATTICE_RATIO = 1.02
 # array elements per batch of node evaluations (see ClimateStatistics._compute)
 _BLOCK_ELEMENTS = 40_000_000
@@ -61,9 +61,9 @@ class ClimateStatistics:
         label = spectrum.kind + (f" gamma {spectrum.gamma:g}" if spectrum.kind == "jonswap"
                                  else "")
         self.name = name or f"{transfer.name} ({label}{spread})"
-        self.froude_index = np.arange(transfer.axes["froude"].size)
         self.froude = transfer.axes["froude"]
         self._nodes: dict = {}  # (sea key, hull node, lattice k) -> {quantity: array}
+        self._zero_share: dict = {}  # sea key -> (headings, seas) largest share so far
 
     # ------------------------------------------------------------------ ranges
     def common_range(self, axis: str, quantities=None) -> tuple[float, float]:
@@ -119,6 +119,17 @@ class ClimateStatistics:
                                     np.ascontiguousarray(values), flag, extrapolate))
         return out
 
+    def zero_encounter_share(self, h13_m, tp_s, heading_deg) -> np.ndarray:
+        """Per sea state (K,): the largest share of any motion's variance met within the
+        transfer table's band around zero encounter frequency,
+        where strip theory's speed terms jump, over the hull nodes, Froude numbers and
+        responses computed so far for these sea states (0 where none were)."""
+        h13, tp, heading = (np.asarray(a, float) for a in (h13_m, tp_s, heading_deg))
+        seas, sea_of = _distinct(np.stack([h13, tp], axis=1))
+        headings, heading_of = _distinct(heading[:, None])
+        share = self._zero_share.get((seas.tobytes(), headings.tobytes()))
+        return np.zeros(h13.size) if share is None else share[heading_of, sea_of]
+
     def transfer_stations(self, quantity) -> list:
         return [s for q, s in self.transfer.columns if q == quantity]
 
@@ -170,7 +181,7 @@ class ClimateStatistics:
         # the transfer functions (Froude x headings) and the spectra (sea states) of a node,
         # on the integration frequencies: the statistics contract the two (nothing of size
         # Froude x headings x sea states x frequencies is formed)
-        per_node = (self.froude_index.size * headings.size + seas.shape[0]) \
+        per_node = (self.froude.size * headings.size + seas.shape[0]) \
             * t.integration_omega.size * sum(q in quantities for q, _ in t.columns)
         block = max(1, _BLOCK_ELEMENTS // per_node)
         for start in range(0, len(missing), block):
@@ -181,10 +192,11 @@ class ClimateStatistics:
             stats = t.statistics(
                 lb=t.axes["lb"][index[:, 0]][add], bt=t.axes["bt"][index[:, 1]][add],
                 cb=t.axes["cb"][index[:, 2]][add],
-                froude=t.axes["froude"][self.froude_index][None, :, None],
+                froude=self.froude[None, :, None],
                 heading_deg=headings[None, None, :], lbp_m=lbp[add],
                 hs_m=seas[:, 0], tp_s=seas[:, 1], spectrum=self.spectrum,
                 spreading_s=self.spreading_s, quantities=quantities)
+            self._note_zero_share(key[:2], stats)
             for n, node in enumerate(part):
                 entry = {}
                 for quantity, v in stats.values.items():
@@ -198,6 +210,18 @@ class ClimateStatistics:
                 self._nodes[key, node[0], node[1]] = entry
 
 
+    def _note_zero_share(self, sea_key, stats):
+        """Keep the largest zero-encounter share of every (heading, sea) pair."""
+        largest = None
+        for quantity, share in stats.zero_encounter_share.items():  # (N, F, M, S[, st])
+            if quantity == _ADDED:  # a signed mean, near zero in following seas: no share
+                continue
+            share = share.reshape(share.shape[:4] + (-1,)).max(axis=(0, 1, 4))
+            largest = share if largest is None else np.maximum(largest, share)
+        before = self._zero_share.get(sea_key)
+        self._zero_share[sea_key] = largest if before is None else np.maximum(before, largest)
+
+
 _ADDED = "added_resistance_1e3_over_rho_g_lbp3"
 
 
@@ -209,14 +233,8 @@ def _froude_trimmed(transfer: TransferTable) -> TransferTable:
     keep = np.isfinite(added).any(axis=(0, 1, 2, 4, 5))
     if keep.all():
         return transfer
-    axes = dict(transfer.axes, froude=transfer.axes["froude"][keep])
-    return TransferTable(transfer.values[:, :, :, keep], axes=axes, omega=transfer.omega,
-                         integration_omega=transfer.integration_omega,
-                         columns=transfer.columns, lwl_over_lbp=transfer.lwl_over_lbp,
-                         relative_velocity_cutoff=transfer.relative_velocity_cutoff,
-                         zero_encounter_band=transfer.zero_encounter_band,
-                         lewis_clipped_stations=transfer.lewis_clipped_stations,
-                         provenance=transfer.provenance, name=transfer.name)
+    return transfer.with_values(transfer.values[:, :, :, keep],
+                                froude=transfer.axes["froude"][keep])
 
 
 # A hull within this fraction of a cell from a node is taken at the node (its statistics

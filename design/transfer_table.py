@@ -196,6 +196,18 @@ class TransferTable:
                    provenance=meta["provenance"], name=name or Path(path).stem)
 
     # ------------------------------------------------------------------ interpolation
+    def with_values(self, values, *, froude=None, provenance=None, name=None):
+        """This table with other values (and Froude axis), the rest kept."""
+        axes = dict(self.axes) if froude is None else dict(self.axes, froude=froude)
+        return TransferTable(values, axes=axes, omega=self.omega,
+                             integration_omega=self.integration_omega, columns=self.columns,
+                             lwl_over_lbp=self.lwl_over_lbp,
+                             relative_velocity_cutoff=self.relative_velocity_cutoff,
+                             zero_encounter_band=self.zero_encounter_band,
+                             lewis_clipped_stations=self.lewis_clipped_stations,
+                             provenance=self.provenance if provenance is None else provenance,
+                             name=self.name if name is None else name)
+
     def column_index(self, quantity: str, station=None) -> int:
         try:
             return self.columns.index((quantity, station))

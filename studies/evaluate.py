@@ -302,6 +302,13 @@ def climate_summary(results: StudyResults) -> list[str]:
         out.append(f"  a motion limit binds {100 * sum(shares.values()):.1f} % of the time"
                    + (f" ({text})" if text else "")
                    + (f"; hove to {100 * hove:.3g} % of the time" if hove else ""))
+        if "zero_encounter_share" in ds.coords:
+            z = ds["zero_encounter_share"].values
+            k = int(np.argmax(z))
+            out.append(f"  near zero encounter frequency: at most {100 * z[k]:.1f} % of a "
+                       f"response's variance (Hs {hs[k]:.1f} m, Tp {ds['tp_s'].values[k]:.1f} s, "
+                       f"heading {heading[k]:.0f} deg); {100 * (z @ fraction):.2f} % "
+                       "time-weighted")
         out.append(f"  route-averaged speed made good (time-weighted): "
                    f"{float(d['average_speed_resistance_only_kn']):.2f} kn without, "
                    f"{float(d['average_speed_with_motions_kn']):.2f} kn with motion limits")
