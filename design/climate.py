@@ -48,7 +48,7 @@ from __future__ import annotations
 
 import csv
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 
@@ -266,13 +266,18 @@ class Climate:
     season_share: np.ndarray = field(default_factory=lambda: np.ones(1))
     wind_speed_ms: np.ndarray | None = None  # (H,) at 10 m, when given
     source: str = ""
+    # what the frequencies are shares of: "time" (wave observations, every scatter diagram)
+    # or "distance" (the 1972 histograms, Hogben & Lumb's as the paper uses them)
+    shares_of: str = "time"
 
     @classmethod
     def from_route(cls, route: Route) -> "Climate":
-        """The 1972 H13 histogram of a route: Hs only, head seas, one-parameter PM."""
-        return cls.from_tables(route.name, {None: route.fraction.tolist()},
-                               hs_m=route.h13_m, headings=HeadingDistribution.head_seas(),
-                               source=route.description, where=f"route {route.name!r}")
+        """The 1972 H13 histogram of a route: Hs only, head seas, one-parameter PM, shares
+        of the distance."""
+        climate = cls.from_tables(route.name, {None: route.fraction.tolist()},
+                                  hs_m=route.h13_m, headings=HeadingDistribution.head_seas(),
+                                  source=route.description, where=f"route {route.name!r}")
+        return replace(climate, shares_of="distance")
 
     @classmethod
     def from_tables(cls, name, seasons, *, hs_m, period_s=None, period_kind=None, total=1.0,

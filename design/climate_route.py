@@ -115,11 +115,13 @@ class ClimateRoute:
     # (Hs, Tp, wind) of the design sea state when it is not this route's own most frequent
     # cell (a reduced route keeps the full climate's: the propeller is the same)
     design_cell: tuple | None = None
-    averaging = "time"
-
     def __post_init__(self):
         if not self.legs:
             raise UserError(f"route {self.name!r}: give at least one leg")
+        shares = {leg.climate.shares_of for leg in self.legs}
+        if shares == {"distance"} and len(self.legs) > 1:
+            raise UserError(f"route {self.name!r}: a histogram of shares of the distance "
+                            "(the 1972 routes) makes a route of one leg")
         names = [leg.name for leg in self.legs]
         if len(set(names)) != len(names):
             raise UserError(f"route {self.name!r}: leg names must differ")
@@ -145,16 +147,25 @@ class ClimateRoute:
             heading = np.tile(headings.heading_deg, states.hs_m.size)
             probability = (states.probability[:, None] * headings.probability[None, :]).ravel()
             hs = states.hs_m[cell]
+            tp = states.tp_s[cell]
+            if leg.climate.period_s is None and self.spectrum.kind == "pierson_moskowitz":
+                tp = np.full(hs.size, np.nan)  # the one-parameter PM of Hs: the 1972 sea
             factor = np.ones(hs.size)
             if self.policy is not None:
                 heading, factor = self.policy.apply(hs, heading)
             parts.append({
-                "h13_m": hs, "tp_s": states.tp_s[cell], "heading_deg": heading,
+                "h13_m": hs, "tp_s": tp, "heading_deg": heading,
                 "wind_speed_ms": states.wind_speed_ms[cell], "course_factor": factor,
                 "fraction": share[k] * probability, "leg": np.full(hs.size, k)})
         out = {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
         keep = out["fraction"] > 0
         return {key: v[keep] for key, v in out.items()}
+
+    @property
+    def averaging(self) -> str:
+        """"distance" for the 1972 histogram as a climate (its shares are of the distance),
+        else "time" (design/voyage.py)."""
+        return "distance" if self.legs[0].climate.shares_of == "distance" else "time"
 
     h13_m = property(lambda self: self._states["h13_m"])
     tp_s = property(lambda self: self._states["tp_s"])
@@ -183,8 +194,10 @@ class ClimateRoute:
 
     @property
     def distance_m(self) -> float:
-        """Half the length of all legs: one way of a round trip (the economics double it)."""
-        return 0.5 * sum(leg.distance_m for leg in self.legs)
+        """One way of a round trip (the economics double it): a route of several legs is
+        the round trip (half their length), a route of one leg is sailed both ways."""
+        total = sum(leg.distance_m for leg in self.legs)
+        return total if len(self.legs) == 1 else 0.5 * total
 
     # ---------------------------------------------------------------- the design sea state
     @property
@@ -204,7 +217,7 @@ class ClimateRoute:
         if h13_m is None and self.design_cell is not None:
             return self.design_cell
         s = self._states
-        key = np.round(np.stack([s["h13_m"], s["tp_s"]], axis=1), 9)
+        key = np.round(np.stack([s["h13_m"], np.nan_to_num(s["tp_s"], nan=-1.0)], axis=1), 9)
         cells, index = np.unique(key, axis=0, return_inverse=True)
         weight = np.bincount(index.ravel(), weights=s["fraction"])
         if h13_m is not None:

@@ -34,7 +34,7 @@ from threadpoolctl import threadpool_limits
 
 from design.errors import OutOfRangeError
 from design.seakeeping_table import FroudeCurves, axis_weights
-from design.spectra import WaveSpectrum
+from design.spectra import WaveSpectrum, pierson_moskowitz_peak_frequency
 from design.transfer_table import AXES as TRANSFER_AXES
 from design.transfer_table import TransferTable
 
@@ -82,6 +82,7 @@ class ClimateStatistics:
         the quantity) for every hull of ``hull`` (H,) in every sea state (K,): values
         (H, K, n_froude[, station]); hulls beyond the table's L/B, B/T, CB flagged."""
         h13, tp, heading = (np.asarray(a, float) for a in (h13_m, tp_s, heading_deg))
+        tp = _one_parameter_periods(h13, tp)
         seas, sea_of = _distinct(np.stack([h13, tp], axis=1))
         headings, heading_of = _distinct(heading[:, None])
         key = (seas.tobytes(), headings.tobytes())
@@ -125,6 +126,7 @@ class ClimateStatistics:
         where strip theory's speed terms jump, over the hull nodes, Froude numbers and
         responses computed so far for these sea states (0 where none were)."""
         h13, tp, heading = (np.asarray(a, float) for a in (h13_m, tp_s, heading_deg))
+        tp = _one_parameter_periods(h13, tp)
         seas, sea_of = _distinct(np.stack([h13, tp], axis=1))
         headings, heading_of = _distinct(heading[:, None])
         share = self._zero_share.get((seas.tobytes(), headings.tobytes()))
@@ -254,6 +256,15 @@ def _snapped(w):
     inside = ~w.beyond
     frac = np.where(inside & low, 0.0, np.where(inside & high, 1.0, w.frac))
     return dataclasses.replace(w, frac=frac)
+
+
+def _one_parameter_periods(h13, tp):
+    """No period (NaN): the one-parameter Pierson-Moskowitz sea of Hs, which is the
+    two-parameter spectrum at that sea's own peak period (design/spectra.py)."""
+    missing = np.isnan(tp)
+    if not missing.any():
+        return tp
+    return np.where(missing, 2.0 * np.pi / pierson_moskowitz_peak_frequency(h13), tp)
 
 
 def _lattice(lbp):

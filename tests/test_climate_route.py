@@ -303,3 +303,32 @@ def test_climate_without_a_period_axis_but_with_columns_refused(tmp_path):
     path.write_text('hs_m = [1.0, 3.0]\nfrequency = [[0.3, 0.2], [0.4, 0.1]]\n')
     with pytest.raises(UserError, match="missing axis tz_s or tp_s"):
         read_climate(path)
+
+
+def test_the_1972_histogram_as_a_climate_gives_todays_results(sample_table):
+    """A route of one leg whose climate is the 1972 histogram (Hs only, head seas, shares of
+    the distance, the one-parameter PM) is the 1972 route: the same speeds and averages."""
+    from conftest import ROOT
+
+    from design.climate import Climate
+    from design.ship_model import Alternatives, ShipModel
+    from studies.builders import make_engine, make_method, make_route
+    from studies.evaluate import installed_power, make_hulls
+    from studies.study import load_study
+
+    spec = load_study(ROOT / "studies" / "chryssostomidis_1972.toml")
+    hull, method = make_hulls(spec, []), make_method(spec)
+    power, _ = installed_power(spec, hull, method.allowances)
+    route = make_route(spec)
+    climate = ClimateRoute(route.name, (Leg(route.name, route.distance_m,
+                                            Climate.from_route(route)),),
+                           WaveSpectrum("pierson_moskowitz"))
+    assert climate.averaging == "distance" and np.all(np.isnan(climate.tp_s))
+    assert climate.distance_m == route.distance_m
+    out = [ShipModel(Alternatives(hull, power), r, sample_table, make_engine(spec, power),
+                     method).evaluate() for r in (route, climate)]
+    for name in ("speed_with_motions_kn", "average_speed_with_motions_kn",
+                 "fuel_t_per_sea_day", "design_speed_kn"):
+        np.testing.assert_allclose(out[1][name].values, out[0][name].values, rtol=1e-12,
+                                   atol=0.0, err_msg=name)
+    assert (out[1]["binding_limit"].values == out[0]["binding_limit"].values).all()
