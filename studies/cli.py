@@ -12,10 +12,12 @@ import functools
 import os
 import re
 import sys
+import warnings
 from pathlib import Path
 
 import click
 
+from design.climate import ClimateWarning
 from design.errors import UserError
 
 from studies.user_checks import EXIT_BROKEN_PIPE, EXIT_INTERRUPTED, EXIT_USER_ERROR
@@ -35,12 +37,26 @@ def fail(message: str) -> None:
     sys.exit(EXIT_USER_ERROR)
 
 
+def _user_warning(message, category, filename, lineno, file=None, line=None):
+    """A warning about the user's input (design.climate.ClimateWarning, normalised
+    frequencies) as one ``warning:`` line, as the study checks print theirs."""
+    if issubclass(category, ClimateWarning):
+        click.echo(f"warning: {message}", err=True)
+        return
+    _show_warning(message, category, filename, lineno, file, line)
+
+
+_show_warning = warnings.showwarning
+
+
 class _Group(click.Group):
     """A click group that turns user errors into one line and exit code 2."""
 
     def invoke(self, ctx):
         try:
-            return super().invoke(ctx)
+            with warnings.catch_warnings():
+                warnings.showwarning = _user_warning
+                return super().invoke(ctx)
         except UserError as err:
             fail(str(err))
         except BrokenPipeError:  # the reader went away (`| head`): files are written already

@@ -267,15 +267,19 @@ frequency = [[0.3, 0.2], {row}]
 """
 
 
-@pytest.mark.parametrize("row, words", [
-    ("[-0.1, 0.6]", ("row Hs 3 m, column Tz 6 s", "negative")),
-    ('["x", 0.6]', ("row Hs 3 m, column Tz 6 s", "not a number")),
+@pytest.mark.parametrize("text, words", [
+    (CLIMATE.format(row="[-0.1, 0.6]"), ("row Hs 3 m, column Tz 6 s", "negative")),
+    (CLIMATE.format(row='["x", 0.6]'), ("row Hs 3 m, column Tz 6 s", "not a number")),
+    (CLIMATE.format(row="[0.1, 0.6]").replace("hs_m = [1.0, 3.0]\n", ""),
+     ("missing axis hs_m",)),
+    (CLIMATE.format(row="[0.1, 0.6]").replace("[6.0, 8.0]", "[8.0, 6.0]"),
+     ("tz_s out of order",)),
 ])
-def test_bad_climate_file_refused_by_the_command(tmp_path, row, words):
+def test_bad_climate_file_refused_by_the_command(tmp_path, text, words):
     from conftest import ROOT
 
     climate = tmp_path / "climate.toml"
-    climate.write_text(CLIMATE.format(row=row))
+    climate.write_text(text)
     study = tmp_path / "study.toml"
     text = (ROOT / "studies" / "chryssostomidis_1972.toml").read_text()
     text += f"""
@@ -332,3 +336,27 @@ def test_the_1972_histogram_as_a_climate_gives_todays_results(sample_table):
         np.testing.assert_allclose(out[1][name].values, out[0][name].values, rtol=1e-12,
                                    atol=0.0, err_msg=name)
     assert (out[1]["binding_limit"].values == out[0]["binding_limit"].values).all()
+
+
+def test_frequencies_not_adding_up_are_normalised_with_a_warning_line(tmp_path):
+    from conftest import ROOT
+
+    climate = tmp_path / "climate.toml"
+    climate.write_text(CLIMATE.format(row="[0.2, 0.2]"))  # adds up to 0.9
+    study = tmp_path / "study.toml"
+    study.write_text((ROOT / "studies" / "chryssostomidis_1972.toml").read_text() + f"""
+[variants.mine.study]
+seakeeping_table = "transfer"
+[variants.mine.route]
+name = "mine"
+[[variants.mine.route.legs]]
+name = "out"
+distance_nm = 3000
+climate = "{climate}"
+""")
+    proc = subprocess.run([sys.executable, "-m", "studies.cli", "evaluate", str(study),
+                           "--variant", "mine"], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert f"warning: {climate}: frequencies add up to 0.9, not 1; normalised to one" \
+        in proc.stderr.splitlines()
+    assert "ClimateWarning" not in proc.stderr
