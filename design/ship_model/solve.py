@@ -227,15 +227,15 @@ class ShipModel:
         }
         if detail:
             per_sea_state.update(self._detail(design, v_power, v_motion, j_power, j_motion))
-        attrs = {}
+        coords = {}
         share = getattr(self.table, "zero_encounter_share", None)  # a climate's statistics
         if share is not None and not self.method.traditional:
             r = self.route
-            attrs["zero_encounter_share"] = share(r.h13_m, r.tp_s, r.heading_deg)
+            coords["zero_encounter_share"] = share(r.h13_m, r.tp_s, r.heading_deg)
         return ship_dataset(names=self.names, route=self.route, table_name=self.table.name,
                             engine_kind=self.engine.kind, design_h13_m=self.design_h13,
                             per_design=per_design, per_sea_state=per_sea_state,
-                            sea_state_coords=attrs)
+                            sea_state_coords=coords)
 
     def _detail(self, design, v_power, v_motion, j_power, j_motion) -> dict:
         """The operating stage and the limit margins at both final speeds."""
