@@ -544,6 +544,10 @@ def optimise(study: Path, method: str, json_path: Path | None, chunk_size: int |
         notes += _solution_notes(problem, block, f"{PASSES[traditional]} optimum",
                                  misses.get(traditional))
     sea, trad = results[False], results[True]
+    if problem.full_route is not None:
+        best_row = None if sea["design"] is None else pd.Series(sea["design"])
+        sea["climate_reduction"] = reduction_check(problem, best_row)
+        notes.append(reduction_note(sea["climate_reduction"]))
     trad_row = None
     if trad["design"] is not None:
         trad_row = pd.Series({**trad["design"], "design_index": trad["design"].get(
