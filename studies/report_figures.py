@@ -909,3 +909,83 @@ def binding_limit_map(cells: dict, title: str) -> Figure:
                    title="colour: what sets the speed most of the time in the cell\n"
                    "number: % of the cell's time a limit binds or the ship is hove to")
     return fig
+
+
+# the headings of the figure of the optima against Hs: head, beam and following seas
+HEADING_PANELS = ((180.0, "head seas"), (90.0, "beam seas"), (0.0, "following seas"))
+
+
+def optima_speed_against_hs_by_heading(designs: list[dict], floor_kn: float,
+                                       design_h13_m: float | None, title: str) -> Figure:
+    """Speed against Hs of several designs on a climate route (e.g. the two optima), one
+    panel each for head, beam and following seas (the computed heading nearest each).
+
+    ``designs``: ``{"label", "cells": {"hs_m": [H], "heading_deg": [M],
+    "speed_with_motions_kn": [[H x M]], "speed_resistance_only_kn": [[H x M]],
+    "dominant": [[H x M]]}}`` (:func:`studies.report.climate_cells`: time-weighted over the
+    periods and legs of each cell).  Solid / dashed: with the motion limits; dotted with
+    open symbols: at the installed power; large open symbols: the cells where a motion
+    limit (or heaving to) sets the speed most of the time.
+    """
+    with mpl.rc_context(STYLE):
+        fig = _figure(PAGE_WIDTH_IN, 4.4)
+        axes = fig.subplots(1, len(HEADING_PANELS), sharey=True)
+        top, shown = 1.0, []
+        for ax, (want, name) in zip(axes, HEADING_PANELS):
+            for k, d in enumerate(designs):
+                cl = d["cells"]
+                heading = np.asarray(cl["heading_deg"], dtype=float)
+                b = int(np.argmin(np.abs(heading - want)))
+                hs = np.asarray(cl["hs_m"], dtype=float)
+                vm = np.array(cl["speed_with_motions_kn"], dtype=float)[:, b]
+                vp = np.array(cl["speed_resistance_only_kn"], dtype=float)[:, b]
+                colour = DESIGN_COLOURS[k % len(DESIGN_COLOURS)]
+                marker = DESIGN_MARKERS[k % len(DESIGN_MARKERS)]
+                ax.plot(hs, vp, color=colour, linestyle=":", linewidth=1.2, marker=marker,
+                        markerfacecolor="white", markersize=3.5)
+                ax.plot(hs, vm, color=colour, linestyle="-" if k == 0 else "--",
+                        marker=marker, markersize=3.5)
+                if np.isfinite(vp).any():
+                    top = max(top, float(np.nanmax(vp)))
+                for j, v in enumerate(vm):
+                    s = cl["dominant"][j][b]
+                    if not s or not np.isfinite(v):
+                        continue
+                    ax.plot([hs[j]], [v], linestyle="none", marker=SETTER_MARKERS[s],
+                            markersize=8, markerfacecolor="none", markeredgecolor="black",
+                            markeredgewidth=1.0, zorder=5)
+                    if s not in shown:
+                        shown.append(s)
+                ax.set_title(f"{name} ({heading[b]:g}°)")
+            ax.axhline(floor_kn, color="0.35", linestyle=(0, (1, 2)), linewidth=1.0)
+            if design_h13_m is not None:
+                ax.axvline(design_h13_m, color="0.5", linestyle=(0, (5, 2, 1, 2)),
+                           linewidth=1.0)
+        for ax in axes:
+            ax.set_xlabel("Hs [m]")
+        axes[len(axes) // 2].set_xlabel("significant wave height Hs [m]")
+        axes[0].set_ylabel("ship speed $V$ [kn]")
+        axes[0].set_ylim(0, top * 1.1)
+        fig.suptitle(title)
+        handles = []
+        for k, d in enumerate(designs):
+            colour = DESIGN_COLOURS[k % len(DESIGN_COLOURS)]
+            marker = DESIGN_MARKERS[k % len(DESIGN_MARKERS)]
+            handles += [Line2D([], [], color=colour, linestyle="-" if k == 0 else "--",
+                               marker=marker, markersize=3.5,
+                               label=f"{d['label']}, with the motion limits"),
+                        Line2D([], [], color=colour, linestyle=":", linewidth=1.2,
+                               marker=marker, markerfacecolor="white", markersize=3.5,
+                               label=f"{d['label']}, at the installed power")]
+        handles += [Line2D([], [], linestyle="none", marker=SETTER_MARKERS[s], markersize=8,
+                           markerfacecolor="none", markeredgecolor="black",
+                           markeredgewidth=1.0, label=f"mostly set by: {SETTER_LABELS[s]}")
+                    for s in SPEED_SETTERS if s in shown]
+        handles.append(Line2D([], [], color="0.35", linestyle=(0, (1, 2)), linewidth=1.0,
+                              label=f"speed floor {floor_kn:g} kn"))
+        if design_h13_m is not None:
+            handles.append(Line2D([], [], color="0.5", linestyle=(0, (5, 2, 1, 2)),
+                                  linewidth=1.0,
+                                  label=f"design sea state, Hs {design_h13_m:g} m"))
+        fig.legend(handles=handles, loc="outside lower center", ncol=2, fontsize=8.5)
+    return fig

@@ -109,9 +109,13 @@ def build_search_report(problem, command: dict, *, sweep=None, traditional_sweep
     payload["criterion"] = _criterion_info(problem)
     payload["comparison"] = comparison_payload(problem, sea, trad, trad_sea)
     payload["study_file"] = design_study_echo(problem, study)
+    if problem.full_route is not None:  # a climate route: the optima on the full climate
+        payload["climate"] = climate_payload(problem, sea, trad)
     sections = [rp.study_echo_section(payload["study_file"]),
                 _summary_section(problem, command, payload, is_sweep),
                 _comparison_section(problem, payload, counter, sea, trad, trad_sea)]
+    if payload.get("climate"):
+        sections.append(_reduction_section(payload["climate"], is_sweep))
     if not is_sweep:
         payload["optimisation"] = optimisation_payload(problem, command, rows)
         sections += _optimisation_sections(problem, payload["optimisation"])
@@ -314,8 +318,10 @@ def _summary_section(problem, command, payload, is_sweep) -> Section:
         f"Criterion: {c['words']} ({c['sense']}), in {c['unit']}.",
         f"Design space: {bounds}; size: {problem.size_mode.replace('_', ' ')}"
         + (f" {problem.size_value:,.0f}" if problem.size_value is not None else "") + ".",
-        f"Route: {problem.route.name}, {problem.route.h13_m.size} sea states; seakeeping "
-        f"table: {problem.table.name}.",
+        *(_climate_summary_items(problem, payload["climate"], is_sweep)
+          if payload.get("climate") else
+          [f"Route: {problem.route.name}, {problem.route.h13_m.size} sea states; seakeeping "
+           f"table: {problem.table.name}."]),
         ("Search: full grid of " + f"{problem.n_designs:,} alternatives" if is_sweep else
          f"Search: seadesign optimise --method {command.get('method')}") + ", solved twice: "
         "with seakeeping in the loop, and in the traditional way (calm water, "
@@ -412,6 +418,11 @@ def _comparison_section(problem, payload, figure, sea, trad, trad_sea) -> Sectio
              f"a {margin:.0f} % power margin and no motion limits; at sea: the same design "
              "re-evaluated with seakeeping (added resistance, fouling, wind, motion limits). "
              "Last column: (seakeeping - traditional) / traditional, as designed.")]
+    if payload.get("climate"):
+        blocks += _climate_comparison_blocks(problem, payload["climate"], figure, sea, trad,
+                                             trad_sea)
+        return Section("The optimum against the traditional design", blocks,
+                       anchor="comparison")
     m = problem.route.h13_m.size
     sea_rows = []
     ss, ts = sea.get("sea_states") or [], trad_sea.get("sea_states") or []
@@ -456,6 +467,221 @@ def _comparison_section(problem, payload, figure, sea, trad, trad_sea) -> Sectio
                                          problem.method.limits.minimum_speed_ms / _knot(),
                                          "The two optima in the sea states of the route")))
     return Section("The optimum against the traditional design", blocks, anchor="comparison")
+
+
+# ====================================================================== climate routes
+CLIMATE_OPTIMA = (("seakeeping", "optimum with seakeeping"),
+                  ("traditional_at_sea", "traditional optimum at sea"))
+TIME_SHARES = (  # key of time_shares -> what it is the share of the time at sea of
+    ("motion_limited", "time a motion limit sets the speed"),
+    ("at_floor", "time the limits are exceeded at the speed floor"),
+    ("hove_to", "time hove to"))
+
+
+def climate_payload(problem, sea: dict, trad: dict) -> dict:
+    """A climate route (``problem.full_route``): the route as the report describes it (from
+    the route objects), the reduction the sweep ran and its measured error, and the optima
+    (with seakeeping; the traditional one at sea) re-evaluated on the FULL climate by the
+    ship model: route averages, shares of the time, speeds by Hs class and heading
+    (:func:`studies.report.climate_cells`)."""
+    import dataclasses
+
+    import xarray as xr
+
+    from design.errors import UserError
+    from optimisers.evaluate_batch import design_arrays, ship_model
+
+    full, reduced = problem.full_route, problem.route
+    design_h13 = problem.method.design_h13_m or reduced.most_frequent_h13_m
+    states = xr.Dataset(coords={"leg": ("sea_state", full.leg),
+                                "fraction": ("sea_state", full.fraction)},
+                        attrs={"design_h13_m": float(design_h13)})
+    out = {"route_name": full.name, "route_description": full.description,
+           "route": rp.climate_route_payload(full, states), "design_h13_m": float(design_h13),
+           "optima": {}, "note": None}
+    blocks = {"seakeeping": sea, "traditional_at_sea": trad}
+    keys = [k for k, _ in CLIMATE_OPTIMA
+            if (blocks[k] or {}).get("design")
+            and all(blocks[k]["design"].get(v) is not None for v in problem.variable_names)]
+    if keys:
+        frame = pd.DataFrame({v: [float(blocks[k]["design"][v]) for k in keys]
+                              for v in problem.variable_names})
+        try:
+            x = design_arrays(problem, frame)
+            ds = ship_model(dataclasses.replace(problem, route=full), x, traditional=False)
+        except (UserError, ValueError, FloatingPointError) as err:
+            out["note"] = f"the optima could not be evaluated on the full climate: {err}"
+            ds = None
+        if ds is not None:
+            f = ds["fraction"].values
+            for i, k in enumerate(keys):
+                out["optima"][k] = {
+                    "design": {v: float(frame[v].iloc[i]) for v in problem.variable_names},
+                    "average_speed_with_motions_kn":
+                        float(ds["average_speed_with_motions_kn"].values[i]),
+                    "average_speed_resistance_only_kn":
+                        float(ds["average_speed_resistance_only_kn"].values[i]),
+                    "time_shares": {
+                        "motion_limited": float((ds["binding_limit"].values[i] != "") @ f),
+                        "at_floor": float(ds["limits_violated_at_floor"].values[i] @ f),
+                        "hove_to": float(ds["time_share_hove_to"].values[i])},
+                    "cells": rp.climate_cells(ds, i)}
+    check, source = sea.get("climate_reduction"), "command"
+    v_red = ((sea or {}).get("design") or {}).get("average_speed_with_motions_kn")
+    if check is None and "seakeeping" in out["optima"] and v_red:
+        v_full = out["optima"]["seakeeping"]["average_speed_with_motions_kn"]
+        check, source = {"method": reduced.reduction,
+                         "sea_states_reduced": int(reduced.h13_m.size),
+                         "sea_states_full": int(full.h13_m.size),
+                         "average_speed_reduced_kn": float(v_red),
+                         "average_speed_full_kn": v_full,
+                         "relative_error_percent": 100.0 * (v_red - v_full) / v_full}, "report"
+    out["reduction"] = {"method": reduced.reduction,
+                        "sea_states_reduced": int(reduced.h13_m.size),
+                        "sea_states_full": int(full.h13_m.size),
+                        "check": check, "check_source": None if check is None else source}
+    return out
+
+
+def _climate_summary_items(problem, cl: dict, is_sweep: bool) -> list[str]:
+    """The route of a climate study, as the summary gives it: legs, distances, climates,
+    spectrum, headings (:func:`studies.report._climate_route_items`), the reduction the
+    search ran, the seakeeping table."""
+    name = cl["route_name"] + (f" ({cl['route_description']})" if cl["route_description"]
+                               else "")
+    r = cl["reduction"]
+    search = "The sweep" if is_sweep else "The search"
+    return [*rp._climate_route_items(name, cl["route"]),
+            f"{search} ran the climate reduced to {r['sea_states_reduced']:,} sea states "
+            f"({r['method']}); the optima are re-evaluated on the full climate's "
+            f"{r['sea_states_full']:,} (see Climate reduction).",
+            f"Seakeeping table: {problem.table.name}."]
+
+
+def _climate_comparison_blocks(problem, cl: dict, figure, sea, trad, trad_sea) -> list:
+    """In place of the per-sea-state table of a histogram route: the route averages and
+    shares of the time of the three optima (reduced and full climate), the speed by Hs
+    class and heading of the optima on the full climate, and their speed against Hs in
+    head, beam and following seas."""
+    r, optima = cl["reduction"], cl["optima"]
+    nr, nf = r["sea_states_reduced"], r["sea_states_full"]
+    cols = [(sea, optima.get("seakeeping")), (trad, None),
+            (trad_sea, optima.get("traditional_at_sea"))]
+
+    def design(b, key):
+        return ((b or {}).get("design") or {}).get(key)
+
+    def share(v):
+        return "-" if v is None else rp._share_text(v)
+
+    rows = [[f"speed made good, power only [kn]: reduced climate ({nr:,} sea states)",
+             *(_fmt(design(b, "average_speed_resistance_only_kn"), ".2f") for b, _ in cols)],
+            [f"speed made good, with motion limits [kn]: reduced climate ({nr:,})",
+             *(_fmt(design(b, "average_speed_with_motions_kn"), ".2f") for b, _ in cols)],
+            [f"speed made good, power only [kn]: full climate ({nf:,} sea states)",
+             *(_fmt(o and o["average_speed_resistance_only_kn"], ".2f") for _, o in cols)],
+            [f"speed made good, with motion limits [kn]: full climate ({nf:,})",
+             *(_fmt(o and o["average_speed_with_motions_kn"], ".2f") for _, o in cols)]]
+    for key, words in TIME_SHARES:
+        rows.append([f"{words} [%]: reduced climate",
+                     *(share(((b or {}).get("time_shares") or {}).get(key)) for b, _ in cols)])
+        rows.append([f"{words} [%]: full climate",
+                     *(share(o and o["time_shares"][key]) for _, o in cols)])
+    blocks = [Table(
+        "Route averages and shares of the time at sea: the sweep's reduced climate and the "
+        "full climate",
+        ["quantity [unit]", "optimum with seakeeping",
+         "traditional optimum (calm water)", "traditional optimum at sea"],
+        rows, align="lrrr", row_headers=True,
+        note=("Speed made good: time-weighted over the route's sea states, Σ(t c V). The "
+              "criterion and the speeds of the table above are the reduced climate's (the "
+              "one the search ran); the full climate's are the optima re-evaluated here by "
+              "the ship model. The traditional optimum as designed sails in calm water: "
+              "no sea state of either climate ('-'). A motion limit sets the speed: the "
+              "speed is reduced below the speed at the installed power until the limits "
+              "hold; exceeded at the floor: not even the speed floor keeps them; hove to: "
+              "no steerage way (no way made good)."))]
+    if cl.get("note"):
+        blocks.append(Paragraph(f"Note: {cl['note']}."))
+    for key, label in CLIMATE_OPTIMA:
+        o = optima.get(key)
+        if o is not None:
+            blocks.append(_cells_table(label, o))
+    shown = [{"label": label, "cells": optima[key]["cells"]} for key, label in CLIMATE_OPTIMA
+             if key in optima]
+    if shown:
+        blocks.append(figure(
+            "optima_speed_hs_headings",
+            "Speed against significant wave height of the optimum with seakeeping and of the "
+            "traditional optimum re-evaluated at sea, on the full climate, in head, beam and "
+            "following seas: each point the speed time-weighted over the periods and legs "
+            "of that Hs class and heading, with the motion limits (solid / dashed) and at "
+            "the installed power (dotted, open symbols). Large open symbols: where a motion "
+            "limit (or heaving to) sets the speed most of the time. Grey lines: the speed "
+            "floor (dotted) and the design sea state's Hs (dash-dotted).",
+            rf.optima_speed_against_hs_by_heading(
+                shown, problem.method.limits.minimum_speed_ms / _knot(), cl["design_h13_m"],
+                "The two optima on the full climate")))
+    return blocks
+
+
+def _cells_table(label: str, o: dict) -> Table:
+    """Speed with the motion limits of one optimum by Hs class (rows) and heading
+    (columns), time-weighted over the periods and legs (the full climate)."""
+    c = o["cells"]
+    headings = [float(h) for h in c["heading_deg"]]
+    rows = [[_fmt(float(h), "g")]
+            + [_fmt(float(v), ".2f") for v in c["speed_with_motions_kn"][a]]
+            + [rp._share_text(float(c["hs_share"][a]))]
+            for a, h in enumerate(c["hs_m"])]
+    return Table(
+        f"The {label}: speed with the motion limits [kn] by Hs and wave heading on the full "
+        "climate, time-weighted over the periods and legs (route average "
+        f"{o['average_speed_with_motions_kn']:.2f} kn)",
+        ["Hs [m]"] + [f"{h:g}°" for h in headings] + ["share of the time [%]"], rows,
+        align="r" * (len(headings) + 2),
+        note="Heading 180° head seas, 0° following seas (port and starboard alike). '-': "
+             "no sea state of the climate there.")
+
+
+def _reduction_section(cl: dict, is_sweep: bool) -> Section:
+    r = cl["reduction"]
+    check = r["check"]
+    search = ("The sweep evaluated every design" if is_sweep else
+              "The grid search evaluated every design")
+    blocks = [Paragraph(
+        f"Method: {r['method']}. {search} on the climate reduced to "
+        f"{r['sea_states_reduced']:,} sea states, against {r['sea_states_full']:,} in the "
+        "full climate (Hs class x period x heading, over the legs); the row's probability "
+        "and mean period are kept, the headings whole, and the propeller's design sea state "
+        "is the full climate's. The criterion and the ranking of the designs are therefore "
+        "the reduced climate's; `seadesign evaluate`, the optima by Hs and heading above "
+        "and the single-design sections of this report use the full climate.")]
+    if check is None:
+        blocks.append(Paragraph("The reduction's error was not measured: no feasible design "
+                                "to measure it on."))
+        return Section("Climate reduction", blocks, anchor="climate-reduction")
+    where = ("measured by the command on its best design" if r["check_source"] == "command"
+             else "measured here on the optimum (the command's JSON gives none)")
+    blocks.append(Table(
+        "The climate reduction's error on the best design's route-averaged speed",
+        ["quantity [unit]", "value"],
+        [["sea states, reduced climate [-]", f"{check['sea_states_reduced']:,}"],
+         ["sea states, full climate [-]", f"{check['sea_states_full']:,}"],
+         ["speed made good with the motion limits, reduced climate [kn]",
+          _fmt(check["average_speed_reduced_kn"], ".3f")],
+         ["speed made good with the motion limits, full climate [kn]",
+          _fmt(check["average_speed_full_kn"], ".3f")],
+         ["error of the reduction, (reduced - full) / full [%]",
+          _fmt(check["relative_error_percent"], "+.3f")]],
+        align="lr", row_headers=True,
+        note=f"The optimum with seakeeping, {where}."))
+    blocks.append(Paragraph(
+        f"The reduction's error on the best design's average speed: "
+        f"{check['relative_error_percent']:+.3f} % ({check['average_speed_reduced_kn']:.3f} kn "
+        f"on {check['sea_states_reduced']:,} sea states against "
+        f"{check['average_speed_full_kn']:.3f} kn on {check['sea_states_full']:,})."))
+    return Section("Climate reduction", blocks, anchor="climate-reduction")
 
 
 def _optimisation_sections(problem, op: dict) -> list[Section]:
