@@ -1,0 +1,173 @@
+"""The sweep report of a climate route (issue 12): no list of every sea state of the
+reduced climate, but the optima's route averages and shares of the time, their speed by Hs
+class and heading on the full climate, a figure of speed against Hs in head, beam and
+following seas, the climate reduction with its measured error (the command's own figure),
+and the route from its objects; a head-sea (1972 histogram) study's report keeps its
+per-sea-state table and figure.
+
+A design space of 8 designs on one leg of the IACS climate, on the shipped transfer table.
+"""
+
+import json
+import re
+
+import pytest
+from click.testing import CliRunner
+
+import studies.report as report_module
+from conftest import small, write_study
+from studies.cli import main
+
+CLIMATE_STUDY = """\
+[study]
+name = "small climate liner"
+seakeeping_table = "transfer"
+allow_extrapolation = false
+
+[route]
+name = "one_leg_iacs"
+description = "IACS Rec. 34 North Atlantic, one leg, JONSWAP, all headings"
+spectrum = "jonswap"
+jonswap_gamma = 3.3
+
+[[route.legs]]
+name = "New York - Rotterdam"
+distance_nm = 3400
+climate = "iacs_north_atlantic"
+
+[method]
+minimum_speed_kn = 3.5
+
+[engine]
+kind = "constant_torque"
+part_load = "flat"
+sfc_g_per_kwh = 200.0
+
+[design_space]
+lb = {values = [6.0, 6.4]}
+bt = {values = [3.0]}
+cb = {values = [0.66, 0.70]}
+installed_power_kw = {values = [6000.0, 8000.0]}
+
+[size]
+mode = "fixed_displacement"
+displacement_t = 19000
+
+[economics]
+port_cost_calls_per_round_trip = 2
+handling_rate_t_per_day = 4000.0
+
+[criterion]
+name = "rfr"
+
+[fleet]
+yearly_cargo_t = 1.0e6
+
+[constraints]
+min_average_speed_kn = 15.0
+"""
+
+
+@pytest.fixture(autouse=True)
+def _no_pdf(monkeypatch):
+    """PDF printing is test_report's business; here it only costs time."""
+    monkeypatch.setattr(report_module, "find_chromium", lambda: None)
+
+
+def sweep(tmp_path, study):
+    out, js, rep = tmp_path / "s.parquet", tmp_path / "s.json", tmp_path / "rep"
+    res = CliRunner().invoke(main, [str(a) for a in (
+        "sweep", study, "--out", out, "--json", js, "--report", rep, "--restart",
+        "--no-progress")])
+    assert res.exit_code == 0, res.output
+    return (json.loads(js.read_text()), (rep / "report.md").read_text(),
+            json.loads((rep / "report.json").read_text()), rep)
+
+
+def tables(md: str) -> dict[str, int]:
+    """Each Markdown table of the report by its caption: its number of data rows."""
+    out, caption, rows = {}, None, None
+    for line in md.splitlines():
+        if line.startswith("**") and line.endswith("**"):
+            caption, rows = line.strip("*"), None
+        elif line.startswith("|"):
+            rows = -2 if rows is None else rows + 1  # header and rule first
+            out[caption] = rows + 1
+        else:
+            rows = None
+    return out
+
+
+@pytest.fixture(scope="module")
+def climate_report(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("climate")
+    study = tmp / "climate.toml"
+    study.write_text(CLIMATE_STUDY)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(report_module, "find_chromium", lambda: None)
+        return sweep(tmp, study)
+
+
+def test_climate_reduction_section_gives_the_commands_error(climate_report):
+    command, md, payload, _ = climate_report
+    check = command["seakeeping"]["climate_reduction"]
+    assert check is not None and check["sea_states_full"] > check["sea_states_reduced"]
+    red = payload["climate"]["reduction"]
+    assert red["check"] == check and red["check_source"] == "command"
+    section = md.split("## Climate reduction", 1)[1].split("\n## ", 1)[0]
+    assert f"{check['relative_error_percent']:+.3f} %" in section
+    assert f"{check['sea_states_reduced']:,} sea states" in section
+    assert check["method"] in section and "full climate" in section
+    # the report's own re-evaluation on the full climate is the command's check's
+    full = payload["climate"]["optima"]["seakeeping"]["average_speed_with_motions_kn"]
+    assert full == pytest.approx(check["average_speed_full_kn"], rel=1e-9)
+
+
+def test_speed_by_hs_and_heading_instead_of_every_sea_state(climate_report):
+    command, md, payload, rep = climate_report
+    assert "sea_states" not in command["seakeeping"]  # the JSON has shares of the time
+    n_reduced = command["seakeeping"]["climate_reduction"]["sea_states_reduced"]
+    t = tables(md)
+    assert not any(c.startswith("Speed in each sea state") for c in t)
+    assert max(t.values()) < n_reduced / 4  # no list of every sea state
+    cells = payload["climate"]["optima"]["seakeeping"]["cells"]
+    caption = next(c for c in t if c.startswith(
+        "The optimum with seakeeping: speed with the motion limits [kn] by Hs and wave heading"))
+    assert t[caption] == len(cells["hs_m"]) == 17  # the IACS Hs classes
+    assert len(cells["heading_deg"]) == 7  # 0 ... 180 every 30 deg
+    header = next(line for line in md.split(caption, 1)[1].splitlines()
+                  if line.startswith("|"))
+    assert "| 180° |" in header and "| 0° |" in header
+    assert any(c.startswith("The traditional optimum at sea: speed with the motion limits")
+               for c in t)
+    # route averages and shares of the time of the three optima
+    averages = next(c for c in t if c.startswith("Route averages and shares of the time"))
+    assert t[averages] == 10
+    shares = command["seakeeping"]["time_shares"]
+    assert set(shares) == {"motion_limited", "at_floor", "hove_to"}
+    row = next(line for line in md.splitlines()
+               if line.startswith("| time a motion limit sets the speed [%]: reduced"))
+    assert f"{100 * shares['motion_limited']:.2f}" in row
+    figures = {p.name for p in (rep / "figures").iterdir()}
+    assert "optima_speed_hs_headings.png" in figures and "optima_speed_h13.png" not in figures
+
+
+def test_route_described_from_its_objects(climate_report):
+    _, md, payload, _ = climate_report
+    summary = md.split("## Summary", 1)[1].split("\n## ", 1)[0]
+    assert "Leg New York - Rotterdam: 3,400 nm, 100.0 % of the time at sea" in summary
+    assert "iacs_rec34_north_atlantic" in summary
+    assert "JONSWAP, peak enhancement gamma 3.3" in summary
+    assert "wave headings 0, 30, 60, 90, 120, 150, 180 deg" in summary
+    assert re.search(r"The sweep ran the climate reduced to \d+ sea states", summary)
+    assert payload["climate"]["route"]["spectrum"] == {"kind": "jonswap", "gamma": 3.3}
+
+
+def test_head_sea_report_keeps_its_sea_state_table(tmp_path):
+    study = write_study(tmp_path / "s.toml", small())
+    command, md, payload, rep = sweep(tmp_path, study)
+    assert "climate" not in payload and "## Climate reduction" not in md
+    t = tables(md)
+    caption = next(c for c in t if c.startswith("Speed in each sea state"))
+    assert t[caption] == len(command["seakeeping"]["sea_states"]) == 6
+    assert (rep / "figures" / "optima_speed_h13.png").is_file()
