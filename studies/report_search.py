@@ -20,6 +20,17 @@ from it:
   by the ship model (:class:`design.ship_model.ShipModel` through
   :func:`studies.evaluate.evaluate_spec`) for the particulars, speed against H13, effective
   power and propeller sections of the single-design report.
+
+On a climate route (``problem.full_route``: legs with scatter diagrams, every heading) the
+search ran the climate reduced along the period axis (``problem.route``), and the command's
+JSON has shares of the time instead of a list of sea states.  The report then gives
+(``payload["climate"]``, :func:`climate_payload`): the route from its objects (legs,
+climates, spectrum, headings); per optimum the route-averaged speed made good and the
+shares of the time motion limited, exceeded at the floor and hove to, on the reduced climate
+and on the full one; the two optima re-evaluated on the FULL climate by the ship model, by
+Hs class and heading (tables and a figure of head, beam and following seas); and the
+reduction with its measured error (the sweep's ``climate_reduction``, or measured here).
+A 1972 histogram route is reported as before, sea state by sea state.
 """
 
 from __future__ import annotations

@@ -171,3 +171,26 @@ def test_head_sea_report_keeps_its_sea_state_table(tmp_path):
     caption = next(c for c in t if c.startswith("Speed in each sea state"))
     assert t[caption] == len(command["seakeeping"]["sea_states"]) == 6
     assert (rep / "figures" / "optima_speed_h13.png").is_file()
+
+
+def test_optimise_report_measures_the_reduction_itself(tmp_path):
+    """`optimise --method grid` writes no climate_reduction: the report measures it on the
+    optimum (its JSON's reduced-climate speed against the full climate)."""
+    study = tmp_path / "climate.toml"
+    study.write_text(CLIMATE_STUDY)
+    js, rep = tmp_path / "o.json", tmp_path / "rep"
+    res = CliRunner().invoke(main, [str(a) for a in (
+        "optimise", study, "--method", "grid", "--json", js, "--report", rep,
+        "--no-progress")])
+    assert res.exit_code == 0, res.output
+    command = json.loads(js.read_text())
+    payload = json.loads((rep / "report.json").read_text())
+    red = payload["climate"]["reduction"]
+    assert "climate_reduction" not in command and red["check_source"] == "report"
+    v_red = command["design"]["average_speed_with_motions_kn"]
+    v_full = payload["climate"]["optima"]["seakeeping"]["average_speed_with_motions_kn"]
+    assert red["check"]["relative_error_percent"] == pytest.approx(
+        100 * (v_red - v_full) / v_full, rel=1e-12)
+    md = (rep / "report.md").read_text()
+    assert f"{red['check']['relative_error_percent']:+.3f} %" in md
+    assert "The grid search evaluated every design on the climate reduced" in md
