@@ -916,7 +916,9 @@ HEADING_PANELS = ((180.0, "head seas"), (90.0, "beam seas"), (0.0, "following se
 
 
 def optima_speed_against_hs_by_heading(designs: list[dict], floor_kn: float,
-                                       design_h13_m: float | None, title: str) -> Figure:
+                                       design_h13_m: float | None, title: str,
+                                       reference_speed_kn: float | None = None,
+                                       reference_label: str | None = None) -> Figure:
     """Speed against Hs of several designs on a climate route (e.g. the two optima), one
     panel each for head, beam and following seas (the computed heading nearest each).
 
@@ -925,12 +927,15 @@ def optima_speed_against_hs_by_heading(designs: list[dict], floor_kn: float,
     "dominant": [[H x M]]}}`` (:func:`studies.report.climate_cells`: time-weighted over the
     periods and legs of each cell).  Solid / dashed: with the motion limits; dotted with
     open symbols: at the installed power; large open symbols: the cells where a motion
-    limit (or heaving to) sets the speed most of the time.
+    limit (or heaving to) sets the speed most of the time.  ``reference_speed_kn``: a
+    horizontal line in every panel in the last design's colour (the calm-water speed the
+    traditional design was sized for), labelled ``reference_label``.
     """
     with mpl.rc_context(STYLE):
         fig = _figure(PAGE_WIDTH_IN, 4.4)
         axes = fig.subplots(1, len(HEADING_PANELS), sharey=True)
         top, shown = 1.0, []
+        ref_colour = DESIGN_COLOURS[(len(designs) - 1) % len(DESIGN_COLOURS)]  # the last's
         for ax, (want, name) in zip(axes, HEADING_PANELS):
             for k, d in enumerate(designs):
                 cl = d["cells"]
@@ -958,6 +963,10 @@ def optima_speed_against_hs_by_heading(designs: list[dict], floor_kn: float,
                         shown.append(s)
                 ax.set_title(f"{name} ({heading[b]:g}°)")
             ax.axhline(floor_kn, color="0.35", linestyle=(0, (1, 2)), linewidth=1.0)
+            if reference_speed_kn is not None:
+                ax.axhline(reference_speed_kn, color=ref_colour, linestyle=(0, (6, 3)),
+                           linewidth=0.9, alpha=0.8)
+                top = max(top, reference_speed_kn)
             if design_h13_m is not None:
                 ax.axvline(design_h13_m, color="0.5", linestyle=(0, (5, 2, 1, 2)),
                            linewidth=1.0)
@@ -983,6 +992,10 @@ def optima_speed_against_hs_by_heading(designs: list[dict], floor_kn: float,
                     for s in SPEED_SETTERS if s in shown]
         handles.append(Line2D([], [], color="0.35", linestyle=(0, (1, 2)), linewidth=1.0,
                               label=f"speed floor {floor_kn:g} kn"))
+        if reference_speed_kn is not None:
+            handles.append(Line2D([], [], color=ref_colour, linestyle=(0, (6, 3)),
+                                  linewidth=0.9, alpha=0.8,
+                                  label=reference_label or f"{reference_speed_kn:.2f} kn"))
         if design_h13_m is not None:
             handles.append(Line2D([], [], color="0.5", linestyle=(0, (5, 2, 1, 2)),
                                   linewidth=1.0,

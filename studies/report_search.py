@@ -620,6 +620,8 @@ def _climate_comparison_blocks(problem, cl: dict, figure, sea, trad, trad_sea) -
             blocks.append(_cells_table(label, o))
     shown = [{"label": label, "cells": optima[key]["cells"]} for key, label in CLIMATE_OPTIMA
              if key in optima]
+    calm = design(trad, "average_speed_with_motions_kn")
+    reference = calm if "traditional_at_sea" in optima else None
     if shown:
         blocks.append(figure(
             "optima_speed_hs_headings",
@@ -629,10 +631,16 @@ def _climate_comparison_blocks(problem, cl: dict, figure, sea, trad, trad_sea) -
             "of that Hs class and heading, with the motion limits (solid / dashed) and at "
             "the installed power (dotted, open symbols). Large open symbols: where a motion "
             "limit (or heaving to) sets the speed most of the time. Grey lines: the speed "
-            "floor (dotted) and the design sea state's Hs (dash-dotted).",
+            "floor (dotted) and the design sea state's Hs (dash-dotted)"
+            + ("; long-dashed line in the traditional optimum's colour: the calm-water "
+               "service speed it was sized for." if reference is not None else "."),
             rf.optima_speed_against_hs_by_heading(
                 shown, problem.method.limits.minimum_speed_ms / _knot(), cl["design_h13_m"],
-                "The two optima on the full climate")))
+                "The two optima on the full climate" if len(shown) > 1 else
+                f"The {shown[0]['label']} on the full climate",
+                reference_speed_kn=reference,
+                reference_label=None if reference is None else
+                f"traditional, calm-water speed {reference:.2f} kn")))
     return blocks
 
 
