@@ -106,7 +106,7 @@ def reduction_note(check: dict | None) -> str:
     return (f"climate reduction ({check['method']}): the best design's average speed is "
             f"{check['average_speed_reduced_kn']:.3f} kn on {check['sea_states_reduced']} sea "
             f"states against {check['average_speed_full_kn']:.3f} kn on the full climate's "
-            f"{check['sea_states_full']} ({check['relative_error_percent']:+.3f} %)")
+            f"{check['sea_states_full']:,} ({check['relative_error_percent']:+.3f} %)")
 
 
 def at_sea(problem, row: pd.Series | None) -> pd.Series | None:
