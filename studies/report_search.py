@@ -537,20 +537,11 @@ def climate_payload(problem, sea: dict, trad: dict) -> dict:
                         "at_floor": float(ds["limits_violated_at_floor"].values[i] @ f),
                         "hove_to": float(ds["time_share_hove_to"].values[i])},
                     "cells": rp.climate_cells(ds, i)}
-    check, source = sea.get("climate_reduction"), "command"
-    v_red = ((sea or {}).get("design") or {}).get("average_speed_with_motions_kn")
-    if check is None and "seakeeping" in out["optima"] and v_red:
-        v_full = out["optima"]["seakeeping"]["average_speed_with_motions_kn"]
-        check, source = {"method": reduced.reduction,
-                         "sea_states_reduced": int(reduced.h13_m.size),
-                         "sea_states_full": int(full.h13_m.size),
-                         "average_speed_reduced_kn": float(v_red),
-                         "average_speed_full_kn": v_full,
-                         "relative_error_percent": 100.0 * (v_red - v_full) / v_full}, "report"
+    # the command measured it on its best design (studies.design_commands.reduction_check)
+    check = (sea or {}).get("climate_reduction")
     out["reduction"] = {"method": reduced.reduction,
                         "sea_states_reduced": int(reduced.h13_m.size),
-                        "sea_states_full": int(full.h13_m.size),
-                        "check": check, "check_source": None if check is None else source}
+                        "sea_states_full": int(full.h13_m.size), "check": check}
     return out
 
 
@@ -680,8 +671,7 @@ def _reduction_section(cl: dict, is_sweep: bool) -> Section:
         blocks.append(Paragraph("The reduction's error was not measured: no feasible design "
                                 "to measure it on."))
         return Section("Climate reduction", blocks, anchor="climate-reduction")
-    where = ("measured by the command on its best design" if r["check_source"] == "command"
-             else "measured here on the optimum (the command's JSON gives none)")
+    where = "measured by the command on its best design"
     blocks.append(Table(
         "The climate reduction's error on the best design's route-averaged speed",
         ["quantity [unit]", "value"],

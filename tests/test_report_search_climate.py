@@ -113,7 +113,7 @@ def test_climate_reduction_section_gives_the_commands_error(climate_report):
     check = command["seakeeping"]["climate_reduction"]
     assert check is not None and check["sea_states_full"] > check["sea_states_reduced"]
     red = payload["climate"]["reduction"]
-    assert red["check"] == check and red["check_source"] == "command"
+    assert red["check"] == check
     section = md.split("## Climate reduction", 1)[1].split("\n## ", 1)[0]
     assert f"{check['relative_error_percent']:+.3f} %" in section
     assert f"{check['sea_states_reduced']:,} sea states" in section
@@ -173,9 +173,9 @@ def test_head_sea_report_keeps_its_sea_state_table(tmp_path):
     assert (rep / "figures" / "optima_speed_h13.png").is_file()
 
 
-def test_optimise_report_measures_the_reduction_itself(tmp_path):
-    """`optimise --method grid` writes no climate_reduction: the report measures it on the
-    optimum (its JSON's reduced-climate speed against the full climate)."""
+def test_optimise_measures_the_reduction_as_the_report_reevaluates_it(tmp_path):
+    """`optimise --method grid` measures the reduction on its optimum; the report's own
+    re-evaluation of that optimum on the full climate gives the same full-climate speed."""
     study = tmp_path / "climate.toml"
     study.write_text(CLIMATE_STUDY)
     js, rep = tmp_path / "o.json", tmp_path / "rep"
@@ -185,12 +185,14 @@ def test_optimise_report_measures_the_reduction_itself(tmp_path):
     assert res.exit_code == 0, res.output
     command = json.loads(js.read_text())
     payload = json.loads((rep / "report.json").read_text())
-    red = payload["climate"]["reduction"]
-    assert "climate_reduction" not in command and red["check_source"] == "report"
+    check = command["climate_reduction"]
+    assert payload["climate"]["reduction"]["check"] == check
     v_red = command["design"]["average_speed_with_motions_kn"]
+    # one design alone against the same design in the grid's chunk: the solves stop at
+    # their tolerance (about 1e-4 kn in a speed), so the figures agree to that
+    assert check["average_speed_reduced_kn"] == pytest.approx(v_red, abs=2e-4)
     v_full = payload["climate"]["optima"]["seakeeping"]["average_speed_with_motions_kn"]
-    assert red["check"]["relative_error_percent"] == pytest.approx(
-        100 * (v_red - v_full) / v_full, rel=1e-12)
+    assert check["average_speed_full_kn"] == pytest.approx(v_full, abs=2e-4)
     md = (rep / "report.md").read_text()
-    assert f"{red['check']['relative_error_percent']:+.3f} %" in md
+    assert f"{check['relative_error_percent']:+.3f} %" in md
     assert "The grid search evaluated every design on the climate reduced" in md
