@@ -244,8 +244,10 @@ def _transfer_nodes(method, lb, bt, cb, froude, heading_deg, omega_nondim) -> np
             for i, ratio in enumerate(lb):
                 beam = lbp / ratio
                 for j, b_over_t in enumerate(bt):
+                    # the waterline's points ride on a trailing axis of the frequencies
                     out[i, j, k] = ar.reflection_on_waterline(
-                        omega[None, None, :], heading[None, :, None], speed[:, None, None],
+                        omega[None, None, :], heading[None, :, None],
+                        speed[:, None, None, None],
                         (1.0 - x_over_lbp[::-1]) * lbp, 0.5 * beam * shape,
                         beam / b_over_t) * scale
         beyond = ar.out_of_range("faltinsen_reflection",

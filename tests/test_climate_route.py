@@ -360,3 +360,29 @@ climate = "{climate}"
     assert f"warning: {climate}: frequencies add up to 0.9, not 1; normalised to one" \
         in proc.stderr.splitlines()
     assert "ClimateWarning" not in proc.stderr
+
+
+@pytest.mark.parametrize("method", ["snnm", "table_with_reflection"])
+def test_added_resistance_methods_on_the_transfer_table(transfer, method):
+    """Another method's added resistance on the transfer table's nodes at every heading:
+    reflection adds to the table's own in head seas; SNNM is empty beyond its Fn 0.30."""
+    from design.added_resistance_table import ADDED, transfer_with_added_resistance
+
+    box = {"lb": (6.6, 7.4), "bt": (2.6, 3.4), "cb": (0.62, 0.68)}
+    other = transfer_with_added_resistance(transfer, method, box)
+    c = transfer.column_index(ADDED)
+    head = list(transfer.axes["heading_deg"]).index(180.0)
+    ours, table = other.values[..., head, :, c], transfer.values[..., head, :, c]
+    fn = transfer.axes["froude"]
+    # both methods' published Froude range: 0.30 on LPP, Fn 0.2975 on the table's LWL
+    inside = fn < 0.2975
+    assert np.all(np.isnan(ours[:, :, :, ~inside]))
+    assert np.all(np.isfinite(ours[:, :, :, inside]))
+    if method == "table_with_reflection":
+        assert np.all(ours[:, :, :, inside] >= table[:, :, :, inside] - 1e-6)
+        assert np.any(ours[:, :, :, inside] > table[:, :, :, inside] + 1e-3)
+    hull = _Hull(7.0, 3.0, 0.65, 160.0)
+    (curves,) = ClimateStatistics(other, JONSWAP).froude_curve_set(
+        [(ADDED, None)], hull=hull, h13_m=np.array([3.0, 3.0]), tp_s=np.array([9.0, 9.0]),
+        heading_deg=np.array([180.0, 60.0]))
+    assert np.all(np.isfinite(curves.values))
