@@ -58,7 +58,8 @@ from design.environment import Route
 from design.errors import UserError
 from design.spectra import WaveSpectrum, pierson_moskowitz_peak_frequency
 from design.toml_file import read_toml
-from design.wind_loads import wind_speed_of_sea_state
+from design.wind_loads import (REFERENCE_WIND_HEIGHT_M, WIND_WAVE_RELATIONS,
+                               wind_speed_at_height, wind_speed_of_sea_state)
 
 __all__ = ["ClimateWarning", "HeadingDistribution", "SeaStates", "Climate", "read_climate",
            "iacs_north_atlantic", "headings_from_table", "BUILTIN_CLIMATES"]
@@ -329,8 +330,9 @@ class Climate:
         """The non-empty cells (all year or one season) with the peak period of ``spectrum``.
 
         Hs-only climates take the one-parameter PM peak period of each Hs whatever the
-        spectrum (a fully developed sea).  Wind at 10 m: as given in the climate, else from
-        ``wind_relation`` (design/wind_loads.py)."""
+        spectrum (a fully developed sea).  The wind at the height of ``wind_relation``
+        (design/wind_loads.py): from that relation, or the climate's own (given at 10 m)
+        brought to that height by the 1/7 power law."""
         f = self._frequency_of(season)
         i, j = np.nonzero(f)
         hs = self.hs_m[i]
@@ -338,8 +340,11 @@ class Climate:
             tp = 2.0 * np.pi / pierson_moskowitz_peak_frequency(hs)
         else:
             tp = spectrum.peak_period(self.period_s[j], self.period_kind)
-        wind = (self.wind_speed_ms[i] if self.wind_speed_ms is not None
-                else wind_speed_of_sea_state(hs, wind_relation))
+        if self.wind_speed_ms is not None:  # given at 10 m: brought to the relation's height
+            wind = wind_speed_at_height(self.wind_speed_ms[i], REFERENCE_WIND_HEIGHT_M,
+                                        WIND_WAVE_RELATIONS[wind_relation])
+        else:
+            wind = wind_speed_of_sea_state(hs, wind_relation)
         return SeaStates(hs_m=hs, tp_s=np.asarray(tp, dtype=float), probability=f[i, j],
                          wind_speed_ms=wind, headings=self.headings)
 

@@ -8,9 +8,14 @@ relative to the ship's course).  The ship model meets it as a flat list of sea s
 
 - ``fraction``: the share of the ship's time at sea in the condition (leg share x cell
   frequency x heading probability).  A climate's frequencies are shares of *time* (wave
-  observations in time), so the route average is the time-weighted mean of the speeds made
-  good, ``averaging = "time"`` (:mod:`design.voyage`); the 1972 H13 histogram is a share of
+  observations in time), so a leg's average is the time-weighted mean of the speeds made
+  good, ``averaging = "time"`` (:mod:`design.voyage`); the legs are combined by the time
+  shares given, or else by distance (total distance over total time; ``fraction`` then
+  weights each leg by its share of the distance).  The 1972 H13 histogram is a share of
   the *distance* (:class:`design.environment.Route`, ``averaging = "distance"``).
+- Several legs are the round trip (one way is half their length, ``distance_m``); one leg
+  is sailed both ways in the same climate and headings (give a directional climate as two
+  legs, the second with ``reversed_headings``).
 - ``tp_s``: the peak period of the study's spectrum (Tz converted with the spectrum's own
   ratio, :meth:`design.spectra.WaveSpectrum.peak_period`);
 - ``heading_deg`` in 0 ... 180 (180 head seas; port and starboard merged: the vertical-plane
@@ -46,8 +51,8 @@ __all__ = ["Leg", "HeavyWeatherPolicy", "ClimateRoute"]
 DEFAULT_WIND_RELATION = "pierson_moskowitz_1964_19.5m"
 # The climate reduction for sweeps (ClimateRoute.reduced): the period distribution of each
 # Hs class in two parts of equal probability.  On the best design of
-# studies/ny_rotterdam_liner_north_atlantic.toml the average speed is 0.13 % above the full
-# climate's with two parts (476 sea states for 2,758), 0.49 % with one (the row's mean).
+# studies/ny_rotterdam_liner_north_atlantic.toml the average speed is 0.12 % above the full
+# climate's with two parts (476 sea states for 2,758), 0.51 % with one (the row's mean).
 REDUCED_PERIODS_PER_CLASS = 2
 
 
@@ -112,9 +117,9 @@ class ClimateRoute:
     wind_relation: str = DEFAULT_WIND_RELATION
     description: str = ""
     reduction: str = ""  # how the sea states were reduced ("" : the full climate)
-    # (Hs, Tp, wind) of the design sea state when it is not this route's own most frequent
-    # cell (a reduced route keeps the full climate's: the propeller is the same)
-    design_cell: tuple | None = None
+    # the route whose climate gives the design sea state, if not this one's (a reduced
+    # route's is the full climate's: the propeller is the same)
+    design_from: "ClimateRoute | None" = None
     def __post_init__(self):
         if not self.legs:
             raise UserError(f"route {self.name!r}: give at least one leg")
@@ -184,6 +189,18 @@ class ClimateRoute:
         return self._states["leg"]
 
     @property
+    def leg_distance_m(self) -> np.ndarray:
+        return np.array([leg.distance_m for leg in self.legs])
+
+    @property
+    def legs_by_time(self) -> bool:
+        """Whether the legs' shares of the time are given (``Leg.time_share``); if not,
+        the route average combines the legs by distance: total distance over total time
+        (:func:`design.voyage.averages`), and ``fraction`` weights each leg by its share
+        of the distance (the time shares within a leg are the climate's)."""
+        return self.legs[0].time_share is not None
+
+    @property
     def leg_names(self) -> tuple[str, ...]:
         return tuple(leg.name for leg in self.legs)
 
@@ -202,27 +219,31 @@ class ClimateRoute:
     # ---------------------------------------------------------------- the design sea state
     @property
     def most_frequent_h13_m(self) -> float:
-        """Hs of the most frequent (Hs, period) cell of the route (all legs, all headings)."""
+        """The most frequent Hs class of the route (all periods, legs and headings)."""
         return float(self._design_cell(None)[0])
 
     def design_sea_state(self, h13_m: float | None = None) -> dict:
-        """The propeller's design sea state: the most frequent (Hs, Tp) cell (or, with
-        ``h13_m``, the most frequent period of the Hs class nearest it) met in head seas
-        with the wind ahead (the 1972 rule, METHOD 1.4)."""
+        """The propeller's design sea state: the most frequent Hs class (or, with
+        ``h13_m``, that H13 in the class nearest it) at the class's most frequent period,
+        met in head seas with the wind ahead (the 1972 rule, METHOD 1.4)."""
         hs, tp, wind = self._design_cell(h13_m)
         return {"h13_m": hs, "tp_s": tp, "heading_deg": 180.0, "wind_speed_ms": wind,
                 "wind_angle_rad": 0.0}
 
     def _design_cell(self, h13_m):
-        if h13_m is None and self.design_cell is not None:
-            return self.design_cell
+        if self.design_from is not None:
+            return self.design_from._design_cell(h13_m)
         s = self._states
         key = np.round(np.stack([s["h13_m"], np.nan_to_num(s["tp_s"], nan=-1.0)], axis=1), 9)
         cells, index = np.unique(key, axis=0, return_inverse=True)
         weight = np.bincount(index.ravel(), weights=s["fraction"])
-        if h13_m is not None:
-            nearest = cells[np.argmin(np.abs(cells[:, 0] - h13_m)), 0]
-            weight = np.where(cells[:, 0] == nearest, weight, -1.0)
+        if h13_m is None:  # the most frequent Hs class (all periods, headings and legs)
+            classes, of_class = np.unique(cells[:, 0], return_inverse=True)
+            chosen = classes[np.argmax(np.bincount(of_class.ravel(), weights=weight))]
+        else:              # the class nearest the given H13
+            chosen = cells[np.argmin(np.abs(cells[:, 0] - h13_m)), 0]
+        # its most frequent period
+        weight = np.where(cells[:, 0] == chosen, weight, -1.0)
         best = int(np.argmax(weight))
         first = int(np.flatnonzero(index.ravel() == best)[0])
         hs = float(s["h13_m"][first]) if h13_m is None else float(h13_m)
@@ -255,7 +276,7 @@ class ClimateRoute:
             p, h, q = np.nonzero(share > 0)
             np.add.at(table, (p, h, np.searchsorted(periods, mean[p, h, q])), share[p, h, q])
             legs.append(replace(leg, climate=replace(c, period_s=periods, frequency=table)))
-        return replace(self, legs=tuple(legs), design_cell=self._design_cell(None),
+        return replace(self, legs=tuple(legs), design_from=self.design_from or self,
                        reduction=f"{periods_per_class} periods of equal probability per Hs "
                                  "class, each its mean (every heading kept)")
 

@@ -64,11 +64,35 @@ def time_fuel_per_distance(speed, time_fraction, fuel_rate, course_factor):
 
 def averages(speed, fuel_rate, route):
     """(average speed made good, fuel per distance made good) over ``route``'s sea states,
-    by its ``averaging`` ("distance": the 1972 histogram; "time": a climate)."""
+    by its ``averaging`` ("distance": the 1972 histogram; "time": a climate, its legs
+    combined by their given time shares or else by distance, :func:`legs_by_distance`)."""
     f = route.fraction
     if route.averaging == "time":
         c = route.course_factor
+        if len(route.legs) > 1 and not route.legs_by_time:
+            return legs_by_distance(speed, fuel_rate, route)
         return (time_average_speed(speed, f, c),
                 None if fuel_rate is None else time_fuel_per_distance(speed, f, fuel_rate, c))
     return (route_average_speed(speed, f),
             None if fuel_rate is None else fuel_per_distance(speed, f, fuel_rate))
+
+
+def legs_by_distance(speed, fuel_rate, route):
+    """Legs of lengths d_k, each with its time-weighted speed made good V_k and fuel rate
+    r_k over its own sea states (numpy, sea states on the last axis): the route's average
+    speed sum d_k / sum (d_k / V_k) (total distance over total time) and its fuel per
+    distance sum (d_k / V_k) r_k / sum d_k."""
+    import numpy as np
+
+    leg, d = route.leg_index, route.leg_distance_m
+    f, c = route.fraction, route.course_factor
+    hours, burnt = 0.0, 0.0
+    for k in range(d.size):
+        on = leg == k
+        t = f[on] / f[on].sum()                         # the leg's own time shares
+        v_k = speed[..., on] @ (t * c[on])
+        hours = hours + d[k] / v_k
+        if fuel_rate is not None:
+            burnt = burnt + d[k] / v_k * (fuel_rate[..., on] @ t)
+    total = float(np.sum(d))
+    return total / hours, None if fuel_rate is None else burnt / total

@@ -64,6 +64,10 @@ def make_climate_route(r) -> ClimateRoute:
         where = f"route leg {leg.name!r}"
         if leg.climate in BUILTIN_CLIMATES:
             climate = BUILTIN_CLIMATES[leg.climate]()
+        elif not Path(leg.climate).suffix and not Path(leg.climate).exists():
+            raise UserError(f"{where}: unknown climate {leg.climate!r}; built in: "
+                            f"{', '.join(BUILTIN_CLIMATES)}; or the path of a climate file "
+                            "(TOML, format in design/climate.py)")
         else:
             check_text_file(Path(leg.climate), f"{where}: climate file")
             climate = read_climate(leg.climate)
@@ -105,10 +109,14 @@ def make_table(name: str, added_resistance: str = "table", box: dict | None = No
 
 
 def make_climate_statistics(name, added_resistance, box, route) -> ClimateStatistics:
-    """The statistics of a climate route's sea states from the transfer table ('transfer'
-    or, as for any other name of a shipped statistics table, the shipped one; else an
-    ``.npz`` file of ``seadesign tables build --transfer``)."""
-    if name in ("transfer", "regenerated", "published_sample"):
+    """The statistics of a climate route's sea states from the transfer table ('transfer':
+    the shipped one; else an ``.npz`` file of ``seadesign tables build --transfer``)."""
+    if name in ("regenerated", "published_sample"):
+        raise UserError(f"seakeeping table {name!r} holds head seas in the one-parameter "
+                        "spectrum; a route of wave climates ([[route.legs]]) reads the table "
+                        "of transfer functions: set study.seakeeping_table = \"transfer\" "
+                        "(or the path of an .npz from `seadesign tables build --transfer`)")
+    if name == "transfer":
         transfer = _shipped_transfer()
     else:
         check_input_file(Path(name), "seakeeping table")

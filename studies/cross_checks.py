@@ -41,6 +41,9 @@ def check_design_sea_state(design_h13_m: float | None, route, origin: str) -> li
     if design_h13_m < h13.min() or design_h13_m > h13.max():
         raise UserError(text + "; choose one of its bins (the most frequent one by default: "
                         "leave the key out)")
+    if route.averaging == "time":  # a climate: the statistics at that very Hs
+        return [text + "; the propeller is selected at it, with the most frequent period "
+                "of the nearest Hs class"]
     return [text + "; the propeller is selected between the route's bins"]
 
 

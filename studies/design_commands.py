@@ -88,16 +88,22 @@ def reduction_check(problem, row: pd.Series | None) -> dict | None:
         return None
     design = pd.DataFrame({v: [float(row[v])] for v in problem.variable_names})
     x = design_arrays(problem, design)
-    speeds = {}
+    speeds, floor = {}, {}
+    allowed = problem.method.max_time_share_limits_exceeded
     for label, route in (("reduced", problem.route), ("full", problem.full_route)):
         ds = ship_model(dataclasses.replace(problem, route=route), x, traditional=False)
         speeds[label] = (float(ds["average_speed_with_motions_kn"].values[0]),
                          int(route.h13_m.size))
+        # the share of the time the limits are exceeded at the floor or the ship hove to
+        floor[label] = allowed - float(ds["motion_floor_margin"].values[0])
     (v_red, n_red), (v_full, n_full) = speeds["reduced"], speeds["full"]
     return {"method": problem.route.reduction, "sea_states_reduced": n_red,
             "sea_states_full": n_full, "average_speed_reduced_kn": v_red,
             "average_speed_full_kn": v_full,
-            "relative_error_percent": 100.0 * (v_red - v_full) / v_full}
+            "relative_error_percent": 100.0 * (v_red - v_full) / v_full,
+            "time_share_limits_exceeded_reduced": floor["reduced"],
+            "time_share_limits_exceeded_full": floor["full"],
+            "time_share_limits_exceeded_allowed": allowed}
 
 
 def reduction_note(check: dict | None) -> str:
@@ -106,7 +112,14 @@ def reduction_note(check: dict | None) -> str:
     return (f"climate reduction ({check['method']}): the best design's average speed is "
             f"{check['average_speed_reduced_kn']:.3f} kn on {check['sea_states_reduced']} sea "
             f"states against {check['average_speed_full_kn']:.3f} kn on the full climate's "
-            f"{check['sea_states_full']:,} ({check['relative_error_percent']:+.3f} %)")
+            f"{check['sea_states_full']:,} ({check['relative_error_percent']:+.3f} %); the "
+            f"limits exceeded at the floor {100 * check['time_share_limits_exceeded_reduced']:.2f}"
+            f" % of the time on the reduced climate, "
+            f"{100 * check['time_share_limits_exceeded_full']:.2f} % on the full (allowed "
+            f"{100 * check['time_share_limits_exceeded_allowed']:.2g} %)"
+            + ("" if check["time_share_limits_exceeded_full"]
+               <= check["time_share_limits_exceeded_allowed"] else
+               ": on the full climate this design is infeasible"))
 
 
 def at_sea(problem, row: pd.Series | None) -> pd.Series | None:

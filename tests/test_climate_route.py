@@ -386,3 +386,60 @@ def test_added_resistance_methods_on_the_transfer_table(transfer, method):
         [(ADDED, None)], hull=hull, h13_m=np.array([3.0, 3.0]), tp_s=np.array([9.0, 9.0]),
         heading_deg=np.array([180.0, 60.0]))
     assert np.all(np.isfinite(curves.values))
+
+
+def test_legs_of_different_speeds_average_to_distance_over_time(ships):
+    """Head seas out, following seas back, legs of 3,400 and 1,700 nm: the route average is
+    total distance over total time, each leg's own speed its time-weighted mean; with the
+    legs' time shares given it is their weighted mean."""
+    c = iacs_north_atlantic()
+    head = dataclasses.replace(c, headings=HeadingDistribution.head_seas())
+    legs = (Leg("out", NM3400, head), Leg("back", NM3400 / 2, head, reversed_headings=True))
+    ds = ships(ClimateRoute("x", legs, JONSWAP))
+    v, f, leg = ds["speed_with_motions_kn"].values, ds["fraction"].values, ds["leg"].values
+    per_leg = [(v[:, leg == k] @ f[leg == k]) / f[leg == k].sum() for k in ("out", "back")]
+    assert np.all(per_leg[1] > per_leg[0])  # following seas
+    expected = 1.5 / (1.0 / per_leg[0] + 0.5 / per_leg[1])
+    np.testing.assert_allclose(ds["average_speed_with_motions_kn"].values, expected,
+                               rtol=1e-12)
+    timed = tuple(dataclasses.replace(leg_, time_share=s) for leg_, s in zip(legs, (0.6, 0.4)))
+    ds = ships(ClimateRoute("x", timed, JONSWAP))
+    v, f, leg = ds["speed_with_motions_kn"].values, ds["fraction"].values, ds["leg"].values
+    per_leg = [(v[:, leg == k] @ f[leg == k]) / f[leg == k].sum() for k in ("out", "back")]
+    np.testing.assert_allclose(ds["average_speed_with_motions_kn"].values,
+                               0.6 * per_leg[0] + 0.4 * per_leg[1], rtol=1e-12)
+
+
+def test_reduced_route_keeps_a_given_design_sea_state():
+    full = _route()
+    for h13 in (None, 2.42, 7.0):
+        assert full.reduced().design_sea_state(h13) == full.design_sea_state(h13)
+    # the most frequent Hs class (2.5 m, 23.8 % of the IACS time) at its commonest period
+    assert full.design_sea_state()["h13_m"] == 2.5
+
+
+def test_climate_route_refuses_a_statistics_table_and_unknown_climates(tmp_path):
+    from conftest import ROOT
+
+    base = (ROOT / "studies" / "chryssostomidis_1972.toml").read_text()
+    for table, climate, words in (("published_sample", "iacs_north_atlantic",
+                                   ("reads the table of transfer functions",)),
+                                  ("transfer", "north_pacific",
+                                   ("unknown climate 'north_pacific'", "iacs_north_atlantic"))):
+        study = tmp_path / f"{table}.toml"
+        study.write_text(base + f"""
+[variants.mine.study]
+seakeeping_table = "{table}"
+[variants.mine.route]
+name = "mine"
+[[variants.mine.route.legs]]
+name = "out"
+distance_nm = 3000
+climate = "{climate}"
+""")
+        proc = subprocess.run([sys.executable, "-m", "studies.cli", "evaluate", str(study),
+                               "--variant", "mine"], capture_output=True, text=True,
+                              timeout=120)
+        assert proc.returncode == 2, proc.stderr
+        line = proc.stderr.strip().splitlines()[-1]
+        assert all(w in line for w in words) and "Traceback" not in proc.stderr, line
