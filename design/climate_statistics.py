@@ -252,10 +252,12 @@ def _snapped(w):
 
     if w.single:
         return w
-    low, high = w.frac < NODE_SNAP, w.frac > 1.0 - NODE_SNAP
-    inside = ~w.beyond
-    frac = np.where(inside & low, 0.0, np.where(inside & high, 1.0, w.frac))
-    return dataclasses.replace(w, frac=frac)
+    return dataclasses.replace(w, frac=np.where(w.beyond, w.frac, _snap(w.frac)))
+
+
+def _snap(frac):
+    """Positions in a cell within NODE_SNAP of either node put on it."""
+    return np.where(frac < NODE_SNAP, 0.0, np.where(frac > 1.0 - NODE_SNAP, 1.0, frac))
 
 
 def _one_parameter_periods(h13, tp):
@@ -271,8 +273,7 @@ def _lattice(lbp):
     """The lattice indices (H, 2) bracketing each LBP and the position between them."""
     u = np.log(np.asarray(lbp, float)) / np.log(LBP_LATTICE_RATIO)
     k = np.floor(u)
-    frac = u - k
-    frac = np.where(frac < NODE_SNAP, 0.0, np.where(frac > 1.0 - NODE_SNAP, 1.0, frac))
+    frac = _snap(u - k)
     low = np.where(frac == 1.0, k + 1, k)
     high = np.where(frac == 0.0, k, k + 1)
     return np.stack([low, high], axis=-1).astype(int), frac

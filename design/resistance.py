@@ -566,9 +566,10 @@ def wind_resistance_at_angle_slope(wind_n, speed_ms, wind_speed_ms, wind_angle_r
     safeguarded)."""
     if not bk.is_casadi(wind_angle_rad) and not np.any(wind_angle_rad):
         return wind_resistance_slope(wind_n, speed_ms, wind_speed_ms)  # head wind
-    along = speed_ms + wind_speed_ms * bk.cos(wind_angle_rad)
-    relative2 = along**2 + (wind_speed_ms * bk.sin(wind_angle_rad)) ** 2
-    return 2.0 * wind_n * along / relative2
+    from design.wind_loads import relative_wind
+
+    relative, angle = relative_wind(wind_speed_ms, wind_angle_rad, speed_ms)
+    return 2.0 * wind_n * bk.cos(angle) / relative  # along / V_R^2 = cos(psi_R) / V_R
 
 
 def fouling_resistance_slope(fouling_n, speed_ms):

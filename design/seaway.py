@@ -72,13 +72,13 @@ def added_resistance(value_nd, lbp, rho):
     return value_nd * 1e-3 * rho * G * lbp**3
 
 
-def wind_in_seaway(speed_ms, hull: Hull, allow: Allowances, wind_speed_ms, wind_angle_rad):
-    """Wind resistance [N] of the hull (:func:`design.resistance.wind_resistance_at_angle`:
-    the 1972 formula in head wind, Blendermann's angle dependence for the ship type, the
-    lateral over the frontal area taken as L/B: the projections' mean heights alike)."""
-    return wind_resistance_at_angle(speed_ms, wind_speed_ms, wind_angle_rad, hull.beam,
-                                    allow.wind_coefficient, allow.wind_ship_type,
-                                    hull.lbp / hull.beam)
+def wind_in_seaway(speed_ms, beam, lbp, allow: Allowances, wind_speed_ms, wind_angle_rad):
+    """Wind resistance [N] of a hull of ``beam`` and ``lbp``
+    (:func:`design.resistance.wind_resistance_at_angle`: the 1972 formula in head wind,
+    Blendermann's angle dependence for the ship type, the lateral over the frontal area
+    taken as L/B: the projections' mean heights alike)."""
+    return wind_resistance_at_angle(speed_ms, wind_speed_ms, wind_angle_rad, beam,
+                                    allow.wind_coefficient, allow.wind_ship_type, lbp / beam)
 
 
 def resistance_in_seaway(speed_ms, hull: Hull, allow: Allowances, wind_speed_ms,
@@ -99,7 +99,7 @@ def resistance_in_seaway(speed_ms, hull: Hull, allow: Allowances, wind_speed_ms,
                 "total": calm}
     fouling = fouling_resistance(speed_ms, hull.wetted_surface, dcf=allow.fouling_dcf,
                                  rho=hull.rho)
-    wind = wind_in_seaway(speed_ms, hull, allow, wind_speed_ms, wind_angle_rad)
+    wind = wind_in_seaway(speed_ms, hull.beam, hull.lbp, allow, wind_speed_ms, wind_angle_rad)
     waves = added_resistance(added_resistance_nd, hull.lbp, hull.rho)
     return {"calm_water": calm, "fouling": fouling, "wind": wind, "waves": waves,
             "total": calm + fouling + wind + waves}

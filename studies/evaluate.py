@@ -305,10 +305,11 @@ def climate_summary(results: StudyResults) -> list[str]:
         if "zero_encounter_share" in ds.coords:
             z = ds["zero_encounter_share"].values
             k = int(np.argmax(z))
-            out.append(f"  near zero encounter frequency: at most {100 * z[k]:.1f} % of a "
-                       f"response's variance (Hs {hs[k]:.1f} m, Tp {ds['tp_s'].values[k]:.1f} s, "
-                       f"heading {heading[k]:.0f} deg); {100 * (z @ fraction):.2f} % "
-                       "time-weighted")
+            out.append(f"  near zero encounter frequency (strip theory's weak band): at most "
+                       f"{100 * z[k]:.1f} % of a motion's variance (Hs {hs[k]:.1f} m, Tp "
+                       f"{ds['tp_s'].values[k]:.1f} s, heading {heading[k]:.0f} deg), "
+                       f"{100 * (z @ fraction):.2f} % time-weighted, the largest over the "
+                       "ships' table nodes and Froude numbers")
         out.append(f"  route-averaged speed made good (time-weighted): "
                    f"{float(d['average_speed_resistance_only_kn']):.2f} kn without, "
                    f"{float(d['average_speed_with_motions_kn']):.2f} kn with motion limits")

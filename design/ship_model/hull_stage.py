@@ -29,11 +29,10 @@ from design import propeller as prop
 from design.environment import Route
 from design.hull import Hull
 from design.propeller_design import optimum_pitch_table
-from design.resistance import (fouling_resistance, wave_coefficients, wave_resistance,
-                               wind_resistance_at_angle)
+from design.resistance import fouling_resistance, wave_coefficients, wave_resistance
 from design.seakeeping_table import SeakeepingTable
 from design.seaway import (added_resistance, calm_water_resistance, holtrop_mennen_hull,
-                           hull_propulsion_factors, table_froude_number)
+                           hull_propulsion_factors, table_froude_number, wind_in_seaway)
 from design.ship_model.sea_curves import SeaCurves
 from design.ship_model.settings import SPEED_BRACKET_MS, Alternatives, Method
 from design.units import G
@@ -258,10 +257,7 @@ class HullStage:
         """(wind, waves[, d(waves)/dV]) [N]: the parts that depend on the sea state
         (the table is piecewise linear in Fn)."""
         h = self._rows(hull_rows)
-        allow = self.method.allowances
-        wind = wind_resistance_at_angle(speed, wind[0], wind[1], h["beam"],
-                                        allow.wind_coefficient, allow.wind_ship_type,
-                                        h["lbp"] / h["beam"])
+        wind = wind_in_seaway(speed, h["beam"], h["lbp"], self.method.allowances, *wind)
         lbp = h["lbp"]
         fn = table_froude_number(speed, lbp)
         value, slope = curves.at_with_slope(fn, slope=waves_slope)
