@@ -120,6 +120,7 @@ class ClimateRoute:
     # the route whose climate gives the design sea state, if not this one's (a reduced
     # route's is the full climate's: the propeller is the same)
     design_from: "ClimateRoute | None" = None
+
     def __post_init__(self):
         if not self.legs:
             raise UserError(f"route {self.name!r}: give at least one leg")
