@@ -60,7 +60,7 @@ def make_route(spec: StudySpec) -> Route | ClimateRoute:
 def make_climate_route(r) -> ClimateRoute:
     """A route of legs with wave climates (built-in names or climate files)."""
     legs = []
-    for k, leg in enumerate(r.legs):
+    for leg in r.legs:
         where = f"route leg {leg.name!r}"
         if leg.climate in BUILTIN_CLIMATES:
             climate = BUILTIN_CLIMATES[leg.climate]()
