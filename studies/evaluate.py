@@ -302,6 +302,14 @@ def climate_summary(results: StudyResults) -> list[str]:
         out.append(f"  a motion limit binds {100 * sum(shares.values()):.1f} % of the time"
                    + (f" ({text})" if text else "")
                    + (f"; hove to {100 * hove:.3g} % of the time" if hove else ""))
+        allowed = results.model.method.max_time_share_limits_exceeded if results.model \
+            else None
+        if allowed is not None:
+            exceeded = allowed - float(d["motion_floor_margin"])
+            out.append(f"  the limits exceeded at the speed floor (or hove to) "
+                       f"{100 * exceeded:.2f} % of the time (a design may for at most "
+                       f"{100 * allowed:.2g} %: "
+                       f"{'met' if exceeded <= allowed else 'not met'})")
         if "zero_encounter_share" in ds.coords:
             z = ds["zero_encounter_share"].values
             k = int(np.argmax(z))
