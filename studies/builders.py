@@ -78,7 +78,9 @@ def make_climate_route(r) -> ClimateRoute:
                         reversed_headings=leg.reversed_headings))
     policy = None if r.heavy_weather is None else HeavyWeatherPolicy(
         r.heavy_weather.hs_above_m, r.heavy_weather.angle_deg)
-    return ClimateRoute(r.name, tuple(legs), WaveSpectrum(r.spectrum, r.jonswap_gamma),
+    # the default name is the 1972 route's: a route of legs without a name gets its legs'
+    name = r.name if "name" in r.model_fields_set else " + ".join(leg.name for leg in legs)
+    return ClimateRoute(name, tuple(legs), WaveSpectrum(r.spectrum, r.jonswap_gamma),
                         r.spreading_s, policy, r.wind_relation, r.description)
 
 
