@@ -63,7 +63,7 @@ class ClimateStatistics:
         self.name = name or f"{transfer.name} ({label}{spread})"
         self.froude = transfer.axes["froude"]
         self._nodes: dict = {}  # (sea key, hull node, lattice k) -> {quantity: array}
-        self._zero_share: dict = {}  # sea key -> (headings, seas) largest share so far
+        self._diagnostics: dict = {}  # sea key -> name -> (headings, seas) largest so far
 
     # ------------------------------------------------------------------ ranges
     def common_range(self, axis: str, quantities=None) -> tuple[float, float]:
@@ -120,17 +120,22 @@ class ClimateStatistics:
                                     np.ascontiguousarray(values), flag, extrapolate))
         return out
 
-    def zero_encounter_share(self, h13_m, tp_s, heading_deg) -> np.ndarray:
-        """Per sea state (K,): the largest share of any motion's variance met within the
-        transfer table's band around zero encounter frequency,
-        where strip theory's speed terms jump, over the hull nodes, Froude numbers and
-        responses computed so far for these sea states (0 where none were)."""
+    def sea_state_diagnostics(self, h13_m, tp_s, heading_deg) -> dict:
+        """Per sea state (K,), the largest over the hull nodes and Froude numbers computed so
+        far for these sea states (zeros where none were):
+
+        - ``zero_encounter_share``: of any motion's variance, the share met within the
+          transfer table's band around zero encounter frequency, where strip theory's
+          speed terms jump;
+        - ``spectrum_outside_share``: of the sea's Hs^2 / 16, the share outside the table's
+          frequencies (the statistics miss it)."""
         h13, tp, heading = (np.asarray(a, float) for a in (h13_m, tp_s, heading_deg))
         tp = _one_parameter_periods(h13, tp)
         seas, sea_of = _distinct(np.stack([h13, tp], axis=1))
         headings, heading_of = _distinct(heading[:, None])
-        share = self._zero_share.get((seas.tobytes(), headings.tobytes()))
-        return np.zeros(h13.size) if share is None else share[heading_of, sea_of]
+        found = self._diagnostics.get((seas.tobytes(), headings.tobytes()), {})
+        return {name: (found[name][heading_of, sea_of] if name in found
+                       else np.zeros(h13.size)) for name in _DIAGNOSTICS}
 
     def transfer_stations(self, quantity) -> list:
         return [s for q, s in self.transfer.columns if q == quantity]
@@ -198,7 +203,7 @@ class ClimateStatistics:
                 heading_deg=headings[None, None, :], lbp_m=lbp[add],
                 hs_m=seas[:, 0], tp_s=seas[:, 1], spectrum=self.spectrum,
                 spreading_s=self.spreading_s, quantities=quantities)
-            self._note_zero_share(key[:2], stats)
+            self._note_diagnostics(key[:2], stats)
             for n, node in enumerate(part):
                 entry = {}
                 for quantity, v in stats.values.items():
@@ -212,18 +217,22 @@ class ClimateStatistics:
                 self._nodes[key, node[0], node[1]] = entry
 
 
-    def _note_zero_share(self, sea_key, stats):
-        """Keep the largest zero-encounter share of every (heading, sea) pair."""
-        largest = None
+    def _note_diagnostics(self, sea_key, stats):
+        """Keep the largest of each :meth:`sea_state_diagnostics` figure per (heading, sea)."""
+        zero = None
         for quantity, share in stats.zero_encounter_share.items():  # (N, F, M, S[, st])
             if quantity == _ADDED:  # a signed mean, near zero in following seas: no share
                 continue
             share = share.reshape(share.shape[:4] + (-1,)).max(axis=(0, 1, 4))
-            largest = share if largest is None else np.maximum(largest, share)
-        before = self._zero_share.get(sea_key)
-        self._zero_share[sea_key] = largest if before is None else np.maximum(before, largest)
+            zero = share if zero is None else np.maximum(zero, share)
+        found = {"zero_encounter_share": zero,
+                 "spectrum_outside_share": stats.spectrum_outside_share.max(axis=(0, 1))}
+        kept = self._diagnostics.setdefault(sea_key, {})
+        for name, value in found.items():
+            kept[name] = value if name not in kept else np.maximum(kept[name], value)
 
 
+_DIAGNOSTICS = ("zero_encounter_share", "spectrum_outside_share")
 _ADDED = "added_resistance_1e3_over_rho_g_lbp3"
 
 

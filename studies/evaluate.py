@@ -318,6 +318,13 @@ def climate_summary(results: StudyResults) -> list[str]:
                        f"{ds['tp_s'].values[k]:.1f} s, heading {heading[k]:.0f} deg), "
                        f"{100 * (z @ fraction):.2f} % time-weighted, the largest over the "
                        "ships' table nodes and Froude numbers")
+        if "spectrum_outside_share" in ds.coords:
+            o = ds["spectrum_outside_share"].values
+            k = int(np.argmax(o))
+            out.append(f"  the sea's energy outside the table's frequencies: at most "
+                       f"{100 * o[k]:.2f} % (Hs {hs[k]:.1f} m, Tp {ds['tp_s'].values[k]:.1f} s), "
+                       f"{100 * (o @ fraction):.3f} % time-weighted (missing from the "
+                       "statistics)")
         out.append(f"  route-averaged speed made good (time-weighted): "
                    f"{float(d['average_speed_resistance_only_kn']):.2f} kn without, "
                    f"{float(d['average_speed_with_motions_kn']):.2f} kn with motion limits")

@@ -443,3 +443,15 @@ climate = "{climate}"
         assert proc.returncode == 2, proc.stderr
         line = proc.stderr.strip().splitlines()[-1]
         assert all(w in line for w in words) and "Traceback" not in proc.stderr, line
+
+
+def test_sea_state_diagnostics_are_shares_and_largest_in_following_seas(ships):
+    ds = ships(_route())
+    zero, outside = ds["zero_encounter_share"].values, ds["spectrum_outside_share"].values
+    assert np.all((zero >= 0) & (zero <= 1)) and np.all((outside >= 0) & (outside <= 1))
+    h = ds["heading_deg"].values
+    # waves met near zero encounter frequency: following seas, not head seas
+    assert zero[h == 0.0].max() > 10 * zero[h == 180.0].max()
+    # the energy outside the table's frequencies is the short seas' (a small Hs, short Tp)
+    tp = ds["tp_s"].values
+    assert outside[tp == tp.min()].max() > outside[tp == tp.max()].max()

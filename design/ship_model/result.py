@@ -33,8 +33,8 @@ def ship_dataset(*, names, route, table_name, engine_kind, design_h13_m, per_des
     state labelled by H13 (= Hs), its fraction (of the distance, or of the time: attribute
     ``averaging``), peak period ``tp_s`` (NaN: the one-parameter PM of H13), wave heading
     (180 head seas), speed made good per unit speed (``course_factor``) and leg; a climate
-    route's also by ``zero_encounter_share``, the largest share of a response's variance
-    met near zero encounter frequency (where strip theory's speed terms jump)."""
+    route's also by ``zero_encounter_share`` and ``spectrum_outside_share``
+    (:meth:`design.climate_statistics.ClimateStatistics.sea_state_diagnostics`)."""
     dims2 = ("design", "sea_state")
     data = {k: (dims2, v) for k, v in per_sea_state.items()}
     data.update({k: ("design", v) for k, v in per_design.items()})

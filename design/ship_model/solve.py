@@ -228,10 +228,10 @@ class ShipModel:
         if detail:
             per_sea_state.update(self._detail(design, v_power, v_motion, j_power, j_motion))
         coords = {}
-        share = getattr(self.table, "zero_encounter_share", None)  # a climate's statistics
-        if share is not None and not self.method.traditional:
+        diagnostics = getattr(self.table, "sea_state_diagnostics", None)  # a climate's
+        if diagnostics is not None and not self.method.traditional:
             r = self.route
-            coords["zero_encounter_share"] = share(r.h13_m, r.tp_s, r.heading_deg)
+            coords = diagnostics(r.h13_m, r.tp_s, r.heading_deg)
         return ship_dataset(names=self.names, route=self.route, table_name=self.table.name,
                             engine_kind=self.engine.kind, design_h13_m=self.design_h13,
                             per_design=per_design, per_sea_state=per_sea_state,
