@@ -302,6 +302,10 @@ def climate_summary(results: StudyResults) -> list[str]:
         out.append(f"  a motion limit binds {100 * sum(shares.values()):.1f} % of the time"
                    + (f" ({text})" if text else "")
                    + (f"; hove to {100 * hove:.3g} % of the time" if hove else ""))
+        flagged = ds["table_extrapolated"].values[i]
+        if flagged.any():
+            out.append(f"  {int(flagged.sum()):,} sea states ({100 * (flagged @ fraction):.2f} % "
+                       "of the time) use the table beyond its range (flagged extrapolation)")
         allowed = results.model.method.max_time_share_limits_exceeded if results.model \
             else None
         if allowed is not None:
