@@ -77,22 +77,29 @@ def averages(speed, fuel_rate, route):
             None if fuel_rate is None else fuel_per_distance(speed, f, fuel_rate))
 
 
-def legs_by_distance(speed, fuel_rate, route):
-    """Legs of lengths d_k, each with its time-weighted speed made good V_k and fuel rate
-    r_k over its own sea states (numpy, sea states on the last axis): the route's average
-    speed sum d_k / sum (d_k / V_k) (total distance over total time) and its fuel per
-    distance sum (d_k / V_k) r_k / sum d_k."""
+def leg_means(values, route, course=True):
+    """Per leg of a climate route, the time-weighted mean of ``values`` (numpy, sea states
+    on the last axis) over the leg's own sea states, times the course factor (the speed
+    made good) unless ``course`` is False: array (..., legs)."""
     import numpy as np
 
-    leg, d = route.leg_index, route.leg_distance_m
-    f, c = route.fraction, route.course_factor
-    hours, burnt = 0.0, 0.0
-    for k in range(d.size):
+    leg, f, c = route.leg_index, route.fraction, route.course_factor
+    out = []
+    for k in range(len(route.legs)):
         on = leg == k
         t = f[on] / f[on].sum()                         # the leg's own time shares
-        v_k = speed[..., on] @ (t * c[on])
-        hours = hours + d[k] / v_k
-        if fuel_rate is not None:
-            burnt = burnt + d[k] / v_k * (fuel_rate[..., on] @ t)
-    total = float(np.sum(d))
-    return total / hours, None if fuel_rate is None else burnt / total
+        out.append(values[..., on] @ (t * c[on] if course else t))
+    return np.stack(out, axis=-1)
+
+
+def legs_by_distance(speed, fuel_rate, route):
+    """Legs of lengths d_k, each with its time-weighted speed made good V_k and fuel rate
+    r_k over its own sea states (:func:`leg_means`): the route's average speed
+    sum d_k / sum (d_k / V_k) (total distance over total time) and its fuel per distance
+    sum (d_k / V_k) r_k / sum d_k."""
+    d = route.leg_distance_m
+    hours = d / leg_means(speed, route)
+    average = d.sum() / hours.sum(axis=-1)
+    if fuel_rate is None:
+        return average, None
+    return average, (hours * leg_means(fuel_rate, route, course=False)).sum(axis=-1) / d.sum()

@@ -329,6 +329,10 @@ def climate_summary(results: StudyResults) -> list[str]:
                        f"{100 * o[k]:.2f} % (Hs {hs[k]:.1f} m, Tp {ds['tp_s'].values[k]:.1f} s), "
                        f"{100 * (o @ fraction):.3f} % time-weighted (missing from the "
                        "statistics)")
+        if "leg_average_speed_with_motions_kn" in ds:
+            legs = ", ".join(f"{leg} {v:.2f} kn" for leg, v in zip(
+                ds["route_leg"].values, ds["leg_average_speed_with_motions_kn"].values[i]))
+            out.append(f"  per leg, with motion limits: {legs}")
         out.append(f"  route-averaged speed made good (time-weighted): "
                    f"{float(d['average_speed_resistance_only_kn']):.2f} kn without, "
                    f"{float(d['average_speed_with_motions_kn']):.2f} kn with motion limits")

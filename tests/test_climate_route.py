@@ -399,6 +399,9 @@ def test_legs_of_different_speeds_average_to_distance_over_time(ships):
     v, f, leg = ds["speed_with_motions_kn"].values, ds["fraction"].values, ds["leg"].values
     per_leg = [(v[:, leg == k] @ f[leg == k]) / f[leg == k].sum() for k in ("out", "back")]
     assert np.all(per_leg[1] > per_leg[0])  # following seas
+    np.testing.assert_allclose(ds["leg_average_speed_with_motions_kn"].values,
+                               np.stack(per_leg, axis=-1), rtol=1e-12)
+    assert list(ds["route_leg"].values) == ["out", "back"]
     expected = 1.5 / (1.0 / per_leg[0] + 0.5 / per_leg[1])
     np.testing.assert_allclose(ds["average_speed_with_motions_kn"].values, expected,
                                rtol=1e-12)

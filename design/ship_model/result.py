@@ -28,22 +28,27 @@ def binding_names(binding_index) -> np.ndarray:
 
 def ship_dataset(*, names, route, table_name, engine_kind, design_h13_m, per_design: dict,
                  per_sea_state: dict, attrs: dict | None = None,
-                 sea_state_coords: dict | None = None) -> xr.Dataset:
+                 sea_state_coords: dict | None = None, per_leg: dict | None = None
+                 ) -> xr.Dataset:
     """The Dataset of arrays (n,) ``per_design`` and (n, m) ``per_sea_state``; each sea
     state labelled by H13 (= Hs), its fraction (of the distance, or of the time: attribute
     ``averaging``), peak period ``tp_s`` (NaN: the one-parameter PM of H13), wave heading
     (180 head seas), speed made good per unit speed (``course_factor``) and leg; a climate
     route's also by ``zero_encounter_share`` and ``spectrum_outside_share``
-    (:meth:`design.climate_statistics.ClimateStatistics.sea_state_diagnostics`)."""
+    (:meth:`design.climate_statistics.ClimateStatistics.sea_state_diagnostics`); with
+    several legs, ``per_leg`` arrays (n, legs) on a ``route_leg`` axis."""
     dims2 = ("design", "sea_state")
     data = {k: (dims2, v) for k, v in per_sea_state.items()}
     data.update({k: ("design", v) for k, v in per_design.items()})
+    data.update({k: (("design", "route_leg"), v) for k, v in (per_leg or {}).items()})
     coords = {"design": names, "sea_state": np.arange(route.h13_m.size),
               "h13_m": ("sea_state", route.h13_m), "fraction": ("sea_state", route.fraction),
               "tp_s": ("sea_state", route.tp_s), "heading_deg": ("sea_state", route.heading_deg),
               "course_factor": ("sea_state", route.course_factor),
               "leg": ("sea_state", np.asarray(route.leg, dtype=str)),
               **{k: ("sea_state", v) for k, v in (sea_state_coords or {}).items()}}
+    if per_leg:  # a climate route's legs (their time-weighted speeds made good)
+        coords["route_leg"] = [leg.name for leg in route.legs]
     return xr.Dataset(data, coords=coords, attrs={
         "route": route.name, "seakeeping_table": table_name, "engine": engine_kind,
         "design_h13_m": float(design_h13_m), "averaging": route.averaging,

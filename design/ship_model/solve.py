@@ -44,7 +44,7 @@ from design.ship_model.settings import SPEED_BRACKET_MS, Alternatives, Method
 from design.ship_model.speed_reduction import speed_with_motion_limits
 from design.ship_model.stages import limit_margins, operating_stage
 from design.units import DAY, KN, NAUTICAL_MILE, TONNE
-from design.voyage import averages, time_weighted_speed
+from design.voyage import averages, leg_means, time_weighted_speed
 
 
 class ShipModel:
@@ -232,10 +232,15 @@ class ShipModel:
         if diagnostics is not None and not self.method.traditional:
             r = self.route
             coords = diagnostics(r.h13_m, r.tp_s, r.heading_deg)
+        per_leg = {}
+        if self.route.averaging == "time" and len(self.route.legs) > 1:
+            per_leg = {"leg_average_speed_with_motions_kn": leg_means(v_motion, self.route) / KN,
+                       "leg_average_speed_resistance_only_kn":
+                       leg_means(v_power, self.route) / KN}
         return ship_dataset(names=self.names, route=self.route, table_name=self.table.name,
                             engine_kind=self.engine.kind, design_h13_m=self.design_h13,
                             per_design=per_design, per_sea_state=per_sea_state,
-                            sea_state_coords=coords)
+                            sea_state_coords=coords, per_leg=per_leg)
 
     def _detail(self, design, v_power, v_motion, j_power, j_motion) -> dict:
         """The operating stage and the limit margins at both final speeds."""
