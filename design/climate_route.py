@@ -154,8 +154,8 @@ class ClimateRoute:
             probability = (states.probability[:, None] * headings.probability[None, :]).ravel()
             hs = states.hs_m[cell]
             tp = states.tp_s[cell]
-            if leg.climate.period_s is None and self.spectrum.kind == "pierson_moskowitz":
-                tp = np.full(hs.size, np.nan)  # the one-parameter PM of Hs: the 1972 sea
+            if leg.climate.period_s is None:  # a fully developed sea: the one-parameter
+                tp = np.full(hs.size, np.nan)  # PM of each Hs, whatever the study's spectrum
             factor = np.ones(hs.size)
             if self.policy is not None:
                 heading, factor = self.policy.apply(hs, heading)

@@ -29,6 +29,8 @@ table's do.
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 from threadpoolctl import threadpool_limits
 
@@ -82,8 +84,7 @@ class ClimateStatistics:
         the quantity) for every hull of ``hull`` (H,) in every sea state (K,): values
         (H, K, n_froude[, station]); hulls beyond the table's L/B, B/T, CB flagged."""
         h13, tp, heading = (np.asarray(a, float) for a in (h13_m, tp_s, heading_deg))
-        tp = _one_parameter_periods(h13, tp)
-        seas, sea_of = _distinct(np.stack([h13, tp], axis=1))
+        seas, sea_of = _distinct(_sea_rows(h13, tp))
         headings, heading_of = _distinct(heading[:, None])
         key = (seas.tobytes(), headings.tobytes())
         weights, corners, outside = self._hull_corners(hull, extrapolate)  # (H, C), (H, C, 3)
@@ -130,8 +131,7 @@ class ClimateStatistics:
         - ``spectrum_outside_share``: of the sea's Hs^2 / 16, the share outside the table's
           frequencies (the statistics miss it)."""
         h13, tp, heading = (np.asarray(a, float) for a in (h13_m, tp_s, heading_deg))
-        tp = _one_parameter_periods(h13, tp)
-        seas, sea_of = _distinct(np.stack([h13, tp], axis=1))
+        seas, sea_of = _distinct(_sea_rows(h13, tp))
         headings, heading_of = _distinct(heading[:, None])
         found = self._diagnostics.get((seas.tobytes(), headings.tobytes()), {})
         return {name: (found[name][heading_of, sea_of] if name in found
@@ -196,13 +196,11 @@ class ClimateStatistics:
             index = np.array([c for c, _ in part])                 # (N, 3)
             lbp = LBP_LATTICE_RATIO ** np.array([k for _, k in part], float)
             add = (slice(None), None, None)
-            stats = t.statistics(
-                lb=t.axes["lb"][index[:, 0]][add], bt=t.axes["bt"][index[:, 1]][add],
-                cb=t.axes["cb"][index[:, 2]][add],
-                froude=self.froude[None, :, None],
-                heading_deg=headings[None, None, :], lbp_m=lbp[add],
-                hs_m=seas[:, 0], tp_s=seas[:, 1], spectrum=self.spectrum,
-                spreading_s=self.spreading_s, quantities=quantities)
+            stats = self._statistics(
+                seas, quantities, lb=t.axes["lb"][index[:, 0]][add],
+                bt=t.axes["bt"][index[:, 1]][add], cb=t.axes["cb"][index[:, 2]][add],
+                froude=self.froude[None, :, None], heading_deg=headings[None, None, :],
+                lbp_m=lbp[add])
             self._note_diagnostics(key[:2], stats)
             for n, node in enumerate(part):
                 entry = {}
@@ -216,6 +214,31 @@ class ClimateStatistics:
                             f"CB {t.axes['cb'][node[0][2]]:g} (outside the method's range)")
                 self._nodes[key, node[0], node[1]] = entry
 
+
+    def _statistics(self, seas, quantities, **query):
+        """The transfer table's statistics at the query points in the sea states ``seas``
+        (rows Hs, Tp, fully developed): those of a climate of Hs alone (no period) are the
+        fully developed Pierson-Moskowitz sea of each Hs whatever the study's spectrum, the
+        others the study's; the sea-state axis (3) in the order of ``seas``."""
+        groups = [(np.flatnonzero(seas[:, 2] == flag), spectrum) for flag, spectrum in
+                  ((0.0, self.spectrum), (1.0, WaveSpectrum("pierson_moskowitz")))]
+        parts = [(index, self.transfer.statistics(
+            hs_m=seas[index, 0], tp_s=seas[index, 1], spectrum=spectrum,
+            spreading_s=self.spreading_s, quantities=quantities, **query))
+            for index, spectrum in groups if index.size]
+        if len(parts) == 1:
+            return parts[0][1]
+        inverse = np.argsort(np.concatenate([index for index, _ in parts]))
+
+        def merged(get):
+            return {q: np.concatenate([get(st)[q] for _, st in parts], axis=3)[:, :, :, inverse]
+                    for q in get(parts[0][1])}
+
+        return SimpleNamespace(
+            values=merged(lambda st: st.values),
+            zero_encounter_share=merged(lambda st: st.zero_encounter_share),
+            spectrum_outside_share=np.concatenate(
+                [st.spectrum_outside_share for _, st in parts], axis=3)[:, :, :, inverse])
 
     def _note_diagnostics(self, sea_key, stats):
         """Keep the largest of each :meth:`sea_state_diagnostics` figure per (heading, sea)."""
@@ -269,13 +292,13 @@ def _snap(frac):
     return np.where(frac < NODE_SNAP, 0.0, np.where(frac > 1.0 - NODE_SNAP, 1.0, frac))
 
 
-def _one_parameter_periods(h13, tp):
-    """No period (NaN): the one-parameter Pierson-Moskowitz sea of Hs, which is the
-    two-parameter spectrum at that sea's own peak period (design/spectra.py)."""
+def _sea_rows(h13, tp):
+    """Rows (Hs, Tp, fully developed) of sea states: no period (NaN) is the one-parameter
+    Pierson-Moskowitz sea of Hs, the two-parameter spectrum at that sea's own peak period
+    (design/spectra.py), marked 1 in the third column."""
     missing = np.isnan(tp)
-    if not missing.any():
-        return tp
-    return np.where(missing, 2.0 * np.pi / pierson_moskowitz_peak_frequency(h13), tp)
+    tp = np.where(missing, 2.0 * np.pi / pierson_moskowitz_peak_frequency(h13), tp)
+    return np.stack([h13, tp, missing.astype(float)], axis=1)
 
 
 def _lattice(lbp):

@@ -12,7 +12,7 @@ import sys
 import numpy as np
 import pytest
 
-from design.climate import HeadingDistribution, iacs_north_atlantic
+from design.climate import Climate, HeadingDistribution, iacs_north_atlantic
 from design.climate_route import ClimateRoute, HeavyWeatherPolicy, Leg
 from design.climate_statistics import LBP_LATTICE_RATIO, ClimateStatistics
 from design.environment import builtin_routes
@@ -458,3 +458,30 @@ def test_sea_state_diagnostics_are_shares_and_largest_in_following_seas(ships):
     # the energy outside the table's frequencies is the short seas' (a small Hs, short Tp)
     tp = ds["tp_s"].values
     assert outside[tp == tp.min()].max() > outside[tp == tp.max()].max()
+
+
+def test_a_climate_of_hs_alone_is_the_fully_developed_sea_whatever_the_spectrum(ships,
+                                                                                transfer):
+    """An Hs-only climate (no period) is the one-parameter PM sea of each Hs under any
+    study spectrum; sea states of both kinds together keep each its own spectrum."""
+    hs_only = Climate.from_tables("hs", {None: [0.3, 0.5, 0.2]}, hs_m=[1.5, 3.5, 6.5])
+    alone = {kind: ships(ClimateRoute("a", (Leg("a", NM3400, hs_only),), WaveSpectrum(kind)))
+             for kind in ("jonswap", "pierson_moskowitz")}
+    np.testing.assert_allclose(alone["jonswap"]["speed_with_motions_kn"].values,
+                               alone["pierson_moskowitz"]["speed_with_motions_kn"].values,
+                               rtol=1e-12)
+    hull = _Hull(7.1, 2.8, 0.64, 160.0)
+    request = [("relative_motion_rms_over_lbp", 1)]
+    hs, tp = np.array([3.5, 3.5, 5.5]), np.array([np.nan, 9.0, np.nan])
+    heading = np.array([180.0, 150.0, 120.0])
+    together = ClimateStatistics(transfer, JONSWAP).froude_curve_set(
+        request, hull=hull, h13_m=hs, tp_s=tp, heading_deg=heading)[0].values
+    for k in range(3):
+        one = ClimateStatistics(transfer, JONSWAP).froude_curve_set(
+            request, hull=hull, h13_m=hs[k:k + 1], tp_s=tp[k:k + 1],
+            heading_deg=heading[k:k + 1])[0].values
+        np.testing.assert_allclose(together[:, k], one[:, 0], rtol=1e-12)
+    # and the Hs-only sea is the PM spectrum's, not JONSWAP's at the same period
+    pm = ClimateStatistics(transfer, WaveSpectrum("pierson_moskowitz")).froude_curve_set(
+        request, hull=hull, h13_m=hs[:1], tp_s=tp[:1], heading_deg=heading[:1])[0].values
+    np.testing.assert_allclose(together[:, 0], pm[:, 0], rtol=1e-12)
