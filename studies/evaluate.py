@@ -272,31 +272,30 @@ def climate_summary(results: StudyResults) -> list[str]:
     """The console summary of a climate route: per ship the speed with the motion limits
     by Hs class and heading (time-weighted over the periods and legs), where each limit
     binds, and the route averages (the JSON output holds every sea state)."""
+    from studies.climate_tables import HOVE_TO, climate_cells
+
     ds = results.dataset
     out = []
     hs, heading = ds["h13_m"].values, ds["heading_deg"].values
-    classes, headings = np.unique(hs), np.unique(heading)
     fraction = ds["fraction"].values
     for i, name in enumerate(ds["design"].values):
         d = ds.sel(design=name)
-        v = ds["speed_with_motions_kn"].values[i]
+        cells = climate_cells(ds, i)
         out += ["", f"Ship {name}: installed {float(d['installed_power_kw']):,.0f} kW; design "
                 f"point Hs {ds.attrs['design_h13_m']:.2f} m, head seas: "
                 f"{float(d['design_speed_kn']):.2f} kn, P/D {float(d['design_pitch_ratio']):.3f}, "
                 f"eta_D {float(d['design_propulsive_efficiency']):.3f}",
                 "  speed with motion limits [kn] by Hs and heading (180 head seas), "
                 "time-weighted over periods and legs; share of the time at sea"]
-        out.append(f"  {'Hs m':>5} " + "".join(f"{h:>7.0f}" for h in headings) + "  share %")
-        for c in classes:
-            row = []
-            for h in headings:
-                sel = (hs == c) & (heading == h)
-                w = fraction[sel].sum()
-                row.append(f"{np.sum(v[sel] * fraction[sel]) / w:7.2f}" if w > 0 else " " * 7)
-            out.append(f"  {c:5.1f} " + "".join(row) + f"  {100 * fraction[hs == c].sum():7.2f}")
-        binding = ds["binding_limit"].values[i]
-        shares = {b: fraction[binding == b].sum() for b in np.unique(binding) if b}
-        hove = float(d["time_share_hove_to"])
+        out.append(f"  {'Hs m':>5} " + "".join(f"{h:>7.0f}" for h in cells["heading_deg"])
+                   + "  share %")
+        for c, row, share in zip(cells["hs_m"], cells["speed_with_motions_kn"],
+                                 cells["hs_share"]):
+            text = "".join(" " * 7 if np.isnan(v) else f"{v:7.2f}" for v in row)
+            out.append(f"  {c:5.1f} {text}  {100 * share:7.2f}")
+        by_setter = cells["time_share_by_speed_setter"]
+        shares = {b: v for b, v in by_setter.items() if b not in ("none", HOVE_TO) and v > 0}
+        hove = by_setter[HOVE_TO]
         text = ", ".join(f"{b} {100 * s:.1f} %" for b, s in sorted(shares.items(),
                                                                   key=lambda x: -x[1]))
         out.append(f"  a motion limit binds {100 * sum(shares.values()):.1f} % of the time"

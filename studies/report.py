@@ -60,6 +60,7 @@ from design.errors import UserError
 from design.units import HP, NAUTICAL_MILE
 from studies import report_echo
 from studies import report_figures as rf
+from studies.climate_tables import climate_cells
 
 FORMATS = ("html", "md", "json")
 REPORT_NAME = "report"
@@ -414,50 +415,6 @@ def representative_sea_states(ds, i: int) -> tuple[list[int], list[float]]:
         else:
             shown.append(j)
     return shown, skipped
-
-
-def speed_setter(ds, i: int) -> np.ndarray:
-    """What sets the speed in each sea state of design ``i``: "" the engine alone, a motion
-    limit's name, or "hove_to" (counted as hove to only, whatever limit is recorded)."""
-    binding = np.asarray(ds["binding_limit"].values[i], dtype=object)
-    return np.where(ds["hove_to"].values[i], rf.HOVE_TO, binding)
-
-
-def climate_cells(ds, i: int) -> dict:
-    """Design ``i`` on a climate route by Hs class (rows) and heading (columns): the speeds
-    time-weighted over the periods and legs of each cell (as ``seadesign evaluate``
-    prints them), what sets the speed most of the time in each cell, the share of the
-    cell's time in which a motion limit binds or the ship is hove to, and the shares of the
-    whole time at sea by what sets the speed (summing to one)."""
-    hs, heading = ds["h13_m"].values, ds["heading_deg"].values
-    fraction = ds["fraction"].values
-    classes, headings = np.unique(hs), np.unique(heading)
-    setter = speed_setter(ds, i)
-    vm = ds["speed_with_motions_kn"].values[i]
-    vp = ds["speed_resistance_only_kn"].values[i]
-    shape = (classes.size, headings.size)
-    speed_m, speed_p = np.full(shape, np.nan), np.full(shape, np.nan)
-    share, limited = np.zeros(shape), np.full(shape, np.nan)
-    dominant = [[None] * headings.size for _ in classes]
-    for a, c in enumerate(classes):
-        for b, h in enumerate(headings):
-            sel = (hs == c) & (heading == h)
-            w = fraction[sel].sum()
-            if not w > 0:
-                continue
-            share[a, b] = w
-            speed_m[a, b] = np.sum(vm[sel] * fraction[sel]) / w
-            speed_p[a, b] = np.sum(vp[sel] * fraction[sel]) / w
-            by = {d: fraction[sel & (setter == d)].sum() for d in rf.SPEED_SETTERS}
-            dominant[a][b] = max(rf.SPEED_SETTERS, key=lambda d: by[d])  # ties: the first
-            limited[a, b] = 1.0 - by[""] / w
-    total = fraction.sum()
-    shares = {d or "none": float(fraction[setter == d].sum() / total) for d in rf.SPEED_SETTERS}
-    return {"hs_m": classes, "heading_deg": headings,
-            "hs_share": np.array([fraction[hs == c].sum() / total for c in classes]),
-            "time_share": share / total, "speed_with_motions_kn": speed_m,
-            "speed_resistance_only_kn": speed_p, "dominant": dominant,
-            "limited_share": limited, "time_share_by_speed_setter": shares}
 
 
 def climate_route_payload(route, ds) -> dict:

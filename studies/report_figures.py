@@ -22,6 +22,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from design.units import FT
+from studies.climate_tables import HOVE_TO, SPEED_SETTERS
 
 DPI = 150
 PAGE_WIDTH_IN = 6.7
@@ -732,9 +733,6 @@ def designs_speed_against_h13(designs: list[dict], design_h13_m: float | None,
 # What sets the speed in a sea state of a climate route: the engine alone (""), one of the
 # motion limits, or nothing (hove to: no steerage way).  Colours tell them apart on the
 # polar plot and the map alike (Paul Tol's bright scheme, safe for colour-blind readers).
-HOVE_TO = "hove_to"
-SPEED_SETTERS = ("", "acceleration_crew", "acceleration_cargo", "deck_wetness", "slamming",
-                 HOVE_TO)
 SETTER_LABELS = {"": "no limit (engine)", **CRITERION_LABELS, HOVE_TO: "hove to"}
 SETTER_COLOURS = {"": "#f2f2f2", "acceleration_crew": "#AA3377",
                   "acceleration_cargo": "#EE6677", "deck_wetness": "#4477AA",
@@ -924,7 +922,7 @@ def optima_speed_against_hs_by_heading(designs: list[dict], floor_kn: float,
 
     ``designs``: ``{"label", "cells": {"hs_m": [H], "heading_deg": [M],
     "speed_with_motions_kn": [[H x M]], "speed_resistance_only_kn": [[H x M]],
-    "dominant": [[H x M]]}}`` (:func:`studies.report.climate_cells`: time-weighted over the
+    "dominant": [[H x M]]}}`` (:func:`studies.climate_tables.climate_cells`: time-weighted over the
     periods and legs of each cell).  Solid / dashed: with the motion limits; dotted with
     open symbols: at the installed power; large open symbols: the cells where a motion
     limit (or heaving to) sets the speed most of the time.  ``reference_speed_kn``: a

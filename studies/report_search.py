@@ -43,6 +43,7 @@ import pandas as pd
 from studies import report as rp
 from studies import report_figures as rf
 from studies.report import Bullets, Paragraph, Report, Section, Table, _fmt
+from studies.climate_tables import climate_cells
 from studies.report_echo import design_study_echo
 
 # The unit of each limit's margin, in words: the multipliers are per unit of these.
@@ -494,7 +495,7 @@ def climate_payload(problem, sea: dict, trad: dict) -> dict:
     the route objects), the reduction the sweep ran and its measured error, and the optima
     (with seakeeping; the traditional one at sea) re-evaluated on the FULL climate by the
     ship model: route averages, shares of the time, speeds by Hs class and heading
-    (:func:`studies.report.climate_cells`)."""
+    (:func:`studies.climate_tables.climate_cells`)."""
     import dataclasses
 
     import xarray as xr
@@ -536,7 +537,7 @@ def climate_payload(problem, sea: dict, trad: dict) -> dict:
                         "motion_limited": float((ds["binding_limit"].values[i] != "") @ f),
                         "at_floor": float(ds["limits_violated_at_floor"].values[i] @ f),
                         "hove_to": float(ds["time_share_hove_to"].values[i])},
-                    "cells": rp.climate_cells(ds, i)}
+                    "cells": climate_cells(ds, i)}
     # the command measured it on its best design (studies.design_commands.reduction_check)
     check = (sea or {}).get("climate_reduction")
     out["reduction"] = {"method": reduced.reduction,
