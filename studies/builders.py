@@ -37,7 +37,7 @@ from seakeeping_tables.shipped import regenerated_table, sample_table
 from seakeeping_tables.shipped import transfer_table as _shipped_transfer
 from studies.design_study import DesignStudySpec, load_design_study
 from studies.study import StudySpec
-from studies.user_files import check_input_file, check_text_file
+from studies.user_files import check_text_file, check_transfer_table_file
 
 
 # ---------------------------------------------------------------------- ship model
@@ -121,7 +121,7 @@ def make_climate_statistics(name, added_resistance, box, route) -> ClimateStatis
     if name == "transfer":
         transfer = _shipped_transfer()
     else:
-        check_input_file(Path(name), "seakeeping table")
+        check_transfer_table_file(Path(name), "seakeeping table")
         transfer = TransferTable.load(name)
     check_hull_range(added_resistance, box)
     transfer = transfer_with_added_resistance(transfer, added_resistance, box)

@@ -268,6 +268,18 @@ def print_results(results: StudyResults) -> None:
     print("\n".join(out))
 
 
+# the sea-state diagnostics of a climate route (ClimateStatistics.sea_state_diagnostics):
+# coordinate -> (what it is, what it is the largest of or means, decimals, whether it
+# depends on the heading)
+_DIAGNOSTIC_LINES = {
+    "zero_encounter_share": ("near zero encounter frequency (strip theory's weak band), of a "
+                             "motion's variance", "the largest over the ships' table nodes "
+                             "and Froude numbers", 1, True),
+    "spectrum_outside_share": ("the sea's energy outside the table's frequencies",
+                               "missing from the statistics", 2, False),
+}
+
+
 def climate_summary(results: StudyResults) -> list[str]:
     """The console summary of a climate route: per ship the speed with the motion limits
     by Hs class and heading (time-weighted over the periods and legs), where each limit
@@ -313,21 +325,15 @@ def climate_summary(results: StudyResults) -> list[str]:
                        f"{100 * exceeded:.2f} % of the time (a design may for at most "
                        f"{100 * allowed:.2g} %: "
                        f"{'met' if exceeded <= allowed else 'not met'})")
-        if "zero_encounter_share" in ds.coords:
-            z = ds["zero_encounter_share"].values
-            k = int(np.argmax(z))
-            out.append(f"  near zero encounter frequency (strip theory's weak band): at most "
-                       f"{100 * z[k]:.1f} % of a motion's variance (Hs {hs[k]:.1f} m, Tp "
-                       f"{ds['tp_s'].values[k]:.1f} s, heading {heading[k]:.0f} deg), "
-                       f"{100 * (z @ fraction):.2f} % time-weighted, the largest over the "
-                       "ships' table nodes and Froude numbers")
-        if "spectrum_outside_share" in ds.coords:
-            o = ds["spectrum_outside_share"].values
-            k = int(np.argmax(o))
-            out.append(f"  the sea's energy outside the table's frequencies: at most "
-                       f"{100 * o[k]:.2f} % (Hs {hs[k]:.1f} m, Tp {ds['tp_s'].values[k]:.1f} s), "
-                       f"{100 * (o @ fraction):.3f} % time-weighted (missing from the "
-                       "statistics)")
+        for key, text in _DIAGNOSTIC_LINES.items():
+            if key in ds.coords:
+                z = ds[key].values
+                k = int(np.argmax(z))
+                what, of, decimals, by_heading = text
+                where = f", heading {heading[k]:.0f} deg" if by_heading else ""
+                out.append(f"  {what}: at most {100 * z[k]:.{decimals}f} % (Hs {hs[k]:.1f} m, "
+                           f"Tp {ds['tp_s'].values[k]:.1f} s{where}), "
+                           f"{100 * (z @ fraction):.{decimals + 1}f} % time-weighted, {of}")
         if "leg_average_speed_with_motions_kn" in ds:
             legs = ", ".join(f"{leg} {v:.2f} kn" for leg, v in zip(
                 ds["route_leg"].values, ds["leg_average_speed_with_motions_kn"].values[i]))

@@ -284,7 +284,7 @@ def validate(model: type[BaseModel], raw: dict, origin: str):
 def check_table_name(name: str, origin: str) -> None:
     """``seakeeping_table``: a built-in name or a table file (read from the current
     folder, as the model reads it)."""
-    from studies.user_files import check_input_file, check_table_file
+    from studies.user_files import check_table_file, check_transfer_table_file
 
     if name in TABLE_NAMES:
         return
@@ -292,7 +292,7 @@ def check_table_name(name: str, origin: str) -> None:
         raise UserError(f"{origin}: study.seakeeping_table = {name!r} is neither "
                         f"{' nor '.join(map(repr, TABLE_NAMES))} nor a table file")
     if Path(name).suffix == ".npz":  # a table of transfer functions (tables build --transfer)
-        check_input_file(Path(name), f"{origin}: study.seakeeping_table")
+        check_transfer_table_file(Path(name), f"{origin}: study.seakeeping_table")
         return
     check_table_file(Path(name), f"{origin}: study.seakeeping_table")
 

@@ -50,24 +50,19 @@ def check_text_file(path: Path, what: str) -> str:
             from None
 
 
-def check_input_file(path: Path, what: str) -> None:
-    """An input file of any kind: present, not a folder, readable."""
-    path = _existing_file(path, what, f"{what} {path}: no such file", "a file")
+def _head(path, what: str, n: int, kind: str) -> bytes:
+    """The first ``n`` bytes of an input file that must exist and be readable."""
+    path = _existing_file(path, what, f"{what} {path}: no such file", kind)
     try:
         with open(path, "rb") as fh:
-            fh.read(1)
+            return fh.read(n)
     except OSError as err:
         raise UserError(f"{what} {path}: cannot read it ({_cause(err)})") from None
 
 
 def check_table_file(path: Path, what: str = "seakeeping table") -> None:
     """A seakeeping table file: present and a netCDF-3 file (``tables build`` output)."""
-    path = _existing_file(path, what, f"{what} {path}: no such file", "a table file")
-    try:
-        with open(path, "rb") as fh:
-            head = fh.read(8)
-    except OSError as err:
-        raise UserError(f"{what} {path}: cannot read it ({_cause(err)})") from None
+    head = _head(path, what, 8, "a table file")
     if head.startswith(HDF5_MAGIC):
         raise UserError(f"{what} {path} is a netCDF-4 file; tables are netCDF-3 files as "
                         "written by `seadesign tables build`")
@@ -79,12 +74,7 @@ def check_table_file(path: Path, what: str = "seakeeping table") -> None:
 def check_transfer_table_file(path: Path, what: str = "transfer table") -> None:
     """A table of transfer functions: present and a zip (npz) file (``tables build
     --transfer`` output)."""
-    path = _existing_file(path, what, f"{what} {path}: no such file", "a table file")
-    try:
-        with open(path, "rb") as fh:
-            head = fh.read(4)
-    except OSError as err:
-        raise UserError(f"{what} {path}: cannot read it ({_cause(err)})") from None
+    head = _head(path, what, 4, "a table file")
     if head != ZIP_MAGIC:
         raise UserError(f"{what} {path} is not a transfer table (an .npz file written by "
                         "`seadesign tables build --transfer` is expected)")
