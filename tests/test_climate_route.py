@@ -259,6 +259,28 @@ def test_climate_floor_margin_is_the_allowed_share_less_the_share_exceeded(ships
     np.testing.assert_allclose(ds["motion_floor_margin"].values, 0.02 - exceeded)
 
 
+def _study_with_climate_leg(path, table, climate):
+    """The 1972 study with a variant "mine": one 3,000 nm leg of ``climate`` on ``table``."""
+    from conftest import ROOT
+
+    path.write_text((ROOT / "studies" / "chryssostomidis_1972.toml").read_text() + f"""
+[variants.mine.study]
+seakeeping_table = "{table}"
+[variants.mine.route]
+name = "mine"
+[[variants.mine.route.legs]]
+name = "out"
+distance_nm = 3000
+climate = "{climate}"
+""")
+    return path
+
+
+def _evaluate_variant(study):
+    return subprocess.run([sys.executable, "-m", "studies.cli", "evaluate", str(study),
+                           "--variant", "mine"], capture_output=True, text=True, timeout=120)
+
+
 # ---------------------------------------------------------------- bad climate files
 CLIMATE = """name = "bad"
 hs_m = [1.0, 3.0]
@@ -276,23 +298,10 @@ frequency = [[0.3, 0.2], {row}]
      ("tz_s out of order",)),
 ])
 def test_bad_climate_file_refused_by_the_command(tmp_path, text, words):
-    from conftest import ROOT
-
     climate = tmp_path / "climate.toml"
     climate.write_text(text)
-    study = tmp_path / "study.toml"
-    text = (ROOT / "studies" / "chryssostomidis_1972.toml").read_text()
-    text += f"""
-[variants.mine.route]
-name = "mine"
-[[variants.mine.route.legs]]
-name = "out"
-distance_nm = 3000
-climate = "{climate}"
-"""
-    study.write_text(text)
-    proc = subprocess.run([sys.executable, "-m", "studies.cli", "evaluate", str(study),
-                           "--variant", "mine"], capture_output=True, text=True, timeout=120)
+    proc = _evaluate_variant(_study_with_climate_leg(tmp_path / "study.toml", "transfer",
+                                                     climate))
     assert proc.returncode == 2, proc.stderr
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "Traceback" not in proc.stderr
@@ -339,23 +348,10 @@ def test_the_1972_histogram_as_a_climate_gives_todays_results(sample_table):
 
 
 def test_frequencies_not_adding_up_are_normalised_with_a_warning_line(tmp_path):
-    from conftest import ROOT
-
     climate = tmp_path / "climate.toml"
     climate.write_text(CLIMATE.format(row="[0.2, 0.2]"))  # adds up to 0.9
-    study = tmp_path / "study.toml"
-    study.write_text((ROOT / "studies" / "chryssostomidis_1972.toml").read_text() + f"""
-[variants.mine.study]
-seakeeping_table = "transfer"
-[variants.mine.route]
-name = "mine"
-[[variants.mine.route.legs]]
-name = "out"
-distance_nm = 3000
-climate = "{climate}"
-""")
-    proc = subprocess.run([sys.executable, "-m", "studies.cli", "evaluate", str(study),
-                           "--variant", "mine"], capture_output=True, text=True, timeout=120)
+    proc = _evaluate_variant(_study_with_climate_leg(tmp_path / "study.toml", "transfer",
+                                                     climate))
     assert proc.returncode == 0, proc.stderr
     assert f"warning: {climate}: frequencies add up to 0.9, not 1; normalised to one" \
         in proc.stderr.splitlines()
@@ -422,27 +418,12 @@ def test_reduced_route_keeps_a_given_design_sea_state():
 
 
 def test_climate_route_refuses_a_statistics_table_and_unknown_climates(tmp_path):
-    from conftest import ROOT
-
-    base = (ROOT / "studies" / "chryssostomidis_1972.toml").read_text()
     for table, climate, words in (("published_sample", "iacs_north_atlantic",
                                    ("reads the table of transfer functions",)),
                                   ("transfer", "north_pacific",
                                    ("unknown climate 'north_pacific'", "iacs_north_atlantic"))):
-        study = tmp_path / f"{table}.toml"
-        study.write_text(base + f"""
-[variants.mine.study]
-seakeeping_table = "{table}"
-[variants.mine.route]
-name = "mine"
-[[variants.mine.route.legs]]
-name = "out"
-distance_nm = 3000
-climate = "{climate}"
-""")
-        proc = subprocess.run([sys.executable, "-m", "studies.cli", "evaluate", str(study),
-                               "--variant", "mine"], capture_output=True, text=True,
-                              timeout=120)
+        proc = _evaluate_variant(_study_with_climate_leg(tmp_path / f"{table}.toml", table,
+                                                         climate))
         assert proc.returncode == 2, proc.stderr
         line = proc.stderr.strip().splitlines()[-1]
         assert all(w in line for w in words) and "Traceback" not in proc.stderr, line
