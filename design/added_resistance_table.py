@@ -113,28 +113,13 @@ def _snnm_nodes(lb, bt, cb, froude, h13_over_lbp) -> np.ndarray:
     """1e3 R_mean / (rho g LBP^3) on the nodes (tuples; axes in the order of the
     arguments), NaN outside SNNM's range.  Cached: a process builds the same study's table
     once however often it loads the study."""
-    lb, bt, cb, froude, h13_over_lbp = (np.asarray(a, float) for a in
-                                         (lb, bt, cb, froude, h13_over_lbp))
-    lbp = REFERENCE_LBP_M
-    # the regular-wave resistance does not depend on the sea: evaluated once per hull, Fn
-    # and frequency (axes lb, bt, cb, Fn, omega), then integrated in every H13's spectrum
-    lb_, bt_, cb_, fn_ = np.meshgrid(lb, bt, cb, froude, indexing="ij")
-    beam = lbp / lb_
-    draft = beam / bt_
-    speed = table_froude_speed(fn_, lbp)
-    fn_lpp = speed / np.sqrt(G * lbp)
-    lengths = np.array([entrance_and_run_over_lbp(c) for c in cb])  # (n_cb, 2)
-    entrance = np.broadcast_to(lengths[:, 0][None, None, :, None] * lbp, cb_.shape)
-    run = np.broadcast_to(lengths[:, 1][None, None, :, None] * lbp, cb_.shape)
-    omega = OMEGA_NONDIM * np.sqrt(G / lbp)
-    raw = ar.snnm_regular(omega, 180.0, *(x[..., None] for x in (speed, np.full(
-        cb_.shape, lbp), beam, draft, cb_, entrance, run)), kyy_over_lpp=KYY_OVER_LBP)
-    spectra = ar.pierson_moskowitz_sea(h13_over_lbp * lbp)(omega)  # (n_h13, n_omega)
-    mean = np.stack([ar.mean_in_irregular_sea(raw, omega, s) for s in spectra], axis=-1)
-    outside = ar.out_of_range("snnm", lpp_over_beam=lb_, beam_over_draft=bt_, cb=cb_,
-                              froude=fn_lpp)
-    outside = np.logical_or.reduce(list(outside.values()))[..., None]
-    values = np.where(outside, np.nan, mean * 1e3 / (RHO_SEA_WATER * G * lbp**3))
+    # the regular-wave resistance in head seas on the nodes (the transfer table's form),
+    # integrated in every H13's Pierson-Moskowitz sea
+    values = _head_sea_means("snnm", lb, bt, cb, froude, h13_over_lbp)
+    lb_, bt_, cb_ = np.meshgrid(*(np.asarray(a, float) for a in (lb, bt, cb)), indexing="ij")
+    outside = ar.out_of_range("snnm", lpp_over_beam=lb_, beam_over_draft=bt_, cb=cb_)
+    outside = np.logical_or.reduce(list(outside.values()))[..., None, None]
+    values = np.where(outside, np.nan, values)
     values.flags.writeable = False  # shared by the cache
     return values
 
@@ -145,30 +130,22 @@ def _reflection_nodes(lb, bt, cb, froude, h13_over_lbp) -> np.ndarray:
     Pierson-Moskowitz head sea, 1e3 R / (rho g LBP^3) on the nodes (axes in the order of the
     arguments; NaN beyond its Fn range): :func:`design.added_resistance.reflection_on_waterline`
     (Faltinsen et al. 1980, Fujii & Takahashi's draft factor), one waterline per (L/B, CB)."""
-    lb, bt, cb, froude, h13_over_lbp = (np.asarray(a, float) for a in
-                                         (lb, bt, cb, froude, h13_over_lbp))
+    values = _head_sea_means("table_with_reflection", lb, bt, cb, froude, h13_over_lbp)
+    values.flags.writeable = False  # shared by the cache
+    return values
+
+
+def _head_sea_means(method, lb, bt, cb, froude, h13_over_lbp) -> np.ndarray:
+    """The mean of :func:`_transfer_nodes` (head seas, the frequencies OMEGA_NONDIM) in the
+    Pierson-Moskowitz sea of each H13/LBP, 1e3 R / (rho g LBP^3): (lb, bt, cb, Fn, H13)."""
     lbp = REFERENCE_LBP_M
     omega = OMEGA_NONDIM * np.sqrt(G / lbp)
-    speed = table_froude_speed(froude, lbp)  # (n_fn,)
-    spectra = ar.pierson_moskowitz_sea(h13_over_lbp * lbp)(omega)  # (n_h13, n_omega)
-    x_over_lbp = np.linspace(0.0, 1.0, 201)  # 0 = FP
-    out = np.empty((lb.size, bt.size, cb.size, froude.size, h13_over_lbp.size))
-    for k, c in enumerate(cb):
-        shape = series60.sections(float(c), 1.0, 1.0, 1.0, x=x_over_lbp).beam[::-1]
-        for i, ratio in enumerate(lb):
-            beam = lbp / ratio
-            for j, b_over_t in enumerate(bt):
-                raw = ar.reflection_on_waterline(
-                    omega[None, :], 180.0, speed[:, None, None], (1.0 - x_over_lbp[::-1]) * lbp,
-                    0.5 * beam * shape, beam / b_over_t)  # (n_fn, n_omega)
-                out[i, j, k] = np.stack([ar.mean_in_irregular_sea(raw, omega, s)
-                                         for s in spectra], axis=-1)
-    fn_lpp = speed / np.sqrt(G * lbp)
-    beyond = ar.out_of_range("faltinsen_reflection", froude=fn_lpp)["froude"]
-    out[..., beyond, :] = np.nan
-    out = out * 1e3 / (RHO_SEA_WATER * G * lbp**3)
-    out.flags.writeable = False  # shared by the cache
-    return out
+    per_wave = _transfer_nodes(method, lb, bt, cb, froude, (180.0,),
+                               tuple(OMEGA_NONDIM))[..., 0, :]  # (lb, bt, cb, Fn, omega)
+    spectra = ar.pierson_moskowitz_sea(np.asarray(h13_over_lbp, float) * lbp)(omega)
+    # per_wave is R / zeta^2 * 1e3 / (rho g LBP): its mean over LBP^2 is the table's form
+    return np.stack([ar.mean_in_irregular_sea(per_wave, omega, s) for s in spectra],
+                    axis=-1) / lbp**2
 
 
 def transfer_with_added_resistance(transfer, method: str, box: dict | None = None):

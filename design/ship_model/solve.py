@@ -209,8 +209,7 @@ class ShipModel:
             "fuel_t_per_sea_day": fuel_per_m * avg_motion * DAY / TONNE,
             "fuel_t_per_nm": fuel_per_m * NAUTICAL_MILE / TONNE,
             "motion_floor_margin": motion_floor,
-            "time_share_hove_to": (self._hove_to * f).sum(axis=1)
-            if self.route.averaging == "time" else np.zeros(self.n),
+            "time_share_hove_to": self._hove_to @ f,  # a 1972 histogram's never hove to
             "installed_power_kw": self.power / 1e3,
             "design_speed_kn": design["speed"] / KN,
             "design_pitch_ratio": design["pitch_ratio"],
