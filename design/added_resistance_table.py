@@ -58,7 +58,7 @@ def with_added_resistance(table: SeakeepingTable, method: str,
     ds = table.dataset.copy()
     grid = ds[ADDED]
     order = ("lb", "bt", "cb", "froude", "h13_over_lbp")
-    hull = {a: _covering(grid[a].values, (box or {}).get(a)) for a in ("lb", "bt", "cb")}
+    hull = {a: covering_nodes(grid[a].values, (box or {}).get(a)) for a in ("lb", "bt", "cb")}
     values = np.full(grid.transpose(*order).shape, np.nan)
     index = np.ix_(*(np.flatnonzero(hull[a]) for a in ("lb", "bt", "cb")))
     nodes = (*(tuple(grid[a].values[hull[a]]) for a in ("lb", "bt", "cb")),
@@ -80,7 +80,7 @@ def with_added_resistance(table: SeakeepingTable, method: str,
 MIN_NODES = 4  # per axis where the table has them: the optimiser's splines are cubic
 
 
-def _covering(nodes: np.ndarray, limits) -> np.ndarray:
+def covering_nodes(nodes: np.ndarray, limits) -> np.ndarray:
     """Mask of the nodes that cover [lo, hi]: those inside and the bracketing ones, widened
     to :data:`MIN_NODES` where the table has as many."""
     if limits is None or nodes.size <= MIN_NODES:
@@ -164,7 +164,7 @@ def transfer_with_added_resistance(transfer, method: str, box: dict | None = Non
         raise UserError(f"unknown added-resistance method {method!r}; choose one of "
                         f"{', '.join(METHODS)}")
     axes = transfer.axes
-    hull = {a: _covering(axes[a], (box or {}).get(a)) for a in ("lb", "bt", "cb")}
+    hull = {a: covering_nodes(axes[a], (box or {}).get(a)) for a in ("lb", "bt", "cb")}
     index = np.ix_(*(np.flatnonzero(hull[a]) for a in ("lb", "bt", "cb")))
     column = transfer.column_index(ADDED)
     per_wave = _transfer_nodes(method, *(tuple(axes[a][hull[a]]) for a in ("lb", "bt", "cb")),

@@ -37,6 +37,7 @@ from threadpoolctl import threadpool_limits
 from design.errors import OutOfRangeError
 from design.seakeeping_table import FroudeCurves, axis_weights
 from design.spectra import WaveSpectrum, pierson_moskowitz_peak_frequency
+from design.units import G
 from design.transfer_table import AXES as TRANSFER_AXES
 from design.transfer_table import TransferTable
 
@@ -84,7 +85,7 @@ class ClimateStatistics:
         the quantity) for every hull of ``hull`` (H,) in every sea state (K,): values
         (H, K, n_froude[, station]); hulls beyond the table's L/B, B/T, CB flagged."""
         h13, tp, heading = (np.asarray(a, float) for a in (h13_m, tp_s, heading_deg))
-        seas, sea_of = _distinct(_sea_rows(h13, tp))
+        seas, sea_of = _distinct(sea_rows(h13, tp))
         headings, heading_of = _distinct(heading[:, None])
         key = (seas.tobytes(), headings.tobytes())
         weights, corners, outside = self._hull_corners(hull, extrapolate)  # (H, C), (H, C, 3)
@@ -131,11 +132,57 @@ class ClimateStatistics:
         - ``spectrum_outside_share``: of the sea's Hs^2 / 16, the share outside the table's
           frequencies (the statistics miss it)."""
         h13, tp, heading = (np.asarray(a, float) for a in (h13_m, tp_s, heading_deg))
-        seas, sea_of = _distinct(_sea_rows(h13, tp))
+        seas, sea_of = _distinct(sea_rows(h13, tp))
         headings, heading_of = _distinct(heading[:, None])
         found = self._diagnostics.get((seas.tobytes(), headings.tobytes()), {})
         return {name: (found[name][heading_of, sea_of] if name in found
                        else np.zeros(h13.size)) for name in _DIAGNOSTICS}
+
+    def unit_height_statistics(self, requests, *, hull_nodes: dict, period_nd, heading_deg,
+                               fully_developed: bool) -> np.ndarray:
+        """The statistics of (quantity, station) ``requests`` per unit wave height, for the
+        CasADi optimiser's splines (:class:`design.splines.ClimateInterpolants`): at the
+        transfer table's hull nodes ``hull_nodes`` (axis -> node indices), every Froude
+        node, and peak periods ``period_nd`` = Tp sqrt(g / LBP), in long-crested or spread
+        seas of mean direction ``heading_deg`` in the study's spectrum (the fully developed
+        PM sea with ``fully_developed``).
+
+        Returns (request, lb, bt, cb, froude, period) values of RMS / (Hs / LBP) and of
+        the mean added resistance / (Hs / LBP)^2: the statistics are quadratic (variances,
+        means) in the sea's Hs / LBP at a given non-dimensional period, exactly, so these
+        times Hs / LBP (its square) are the statistics of any sea state of that period."""
+        t = self.transfer
+        index = [np.asarray(hull_nodes[a], int) for a in HULL_AXES]
+        mesh = np.meshgrid(*index, indexing="ij")
+        flat = np.stack([m.ravel() for m in mesh], axis=1)              # (N, 3)
+        period_nd = np.asarray(period_nd, float)
+        # a ship of LBP 1 m in seas of Hs 1 m (Hs / LBP = 1), Tp [s] = Tp_nd / sqrt(g)
+        seas = np.stack([np.ones_like(period_nd), period_nd / np.sqrt(G),
+                         np.full(period_nd.shape, float(fully_developed))], axis=1)
+        quantities = tuple(sorted({q for q, _ in requests}))
+        per_node = (self.froude.size + period_nd.size) * t.integration_omega.size \
+            * sum(q in quantities for q, _ in t.columns)
+        block = max(1, _BLOCK_ELEMENTS // per_node)
+        out = np.empty((len(requests), flat.shape[0], self.froude.size, period_nd.size))
+        add = (slice(None), None, None)
+        with threadpool_limits(limits=1, user_api="blas"):
+            for start in range(0, flat.shape[0], block):
+                part = flat[start:start + block]
+                spectrum = WaveSpectrum("pierson_moskowitz") if fully_developed \
+                    else self.spectrum
+                stats = self.transfer.statistics(
+                    hs_m=seas[:, 0], tp_s=seas[:, 1], spectrum=spectrum,
+                    spreading_s=self.spreading_s, quantities=quantities,
+                    lb=t.axes["lb"][part[:, 0]][add], bt=t.axes["bt"][part[:, 1]][add],
+                    cb=t.axes["cb"][part[:, 2]][add], froude=self.froude[None, :, None],
+                    heading_deg=np.array([[[float(heading_deg)]]]), lbp_m=1.0)
+                for r, (quantity, station) in enumerate(requests):
+                    v = stats.values[quantity][:, :, 0]                   # (N, F, S[, st])
+                    if station is not None:
+                        v = v[..., self.transfer_stations(quantity).index(station)]
+                    out[r, start:start + block] = v
+        return out.reshape((len(requests),) + tuple(i.size for i in index)
+                           + (self.froude.size, period_nd.size))
 
     def transfer_stations(self, quantity) -> list:
         return [s for q, s in self.transfer.columns if q == quantity]
@@ -292,7 +339,7 @@ def _snap(frac):
     return np.where(frac < NODE_SNAP, 0.0, np.where(frac > 1.0 - NODE_SNAP, 1.0, frac))
 
 
-def _sea_rows(h13, tp):
+def sea_rows(h13, tp):
     """Rows (Hs, Tp, fully developed) of sea states: no period (NaN) is the one-parameter
     Pierson-Moskowitz sea of Hs, the two-parameter spectrum at that sea's own peak period
     (design/spectra.py), marked 1 in the third column."""

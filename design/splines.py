@@ -21,13 +21,23 @@ from scipy.interpolate import make_interp_spline
 
 from design.errors import UserError
 from design.seakeeping_table import AXES, QUANTITIES, SeakeepingTable
+from design.added_resistance_table import covering_nodes
+from design.transfer_table import ADDED_RESISTANCE
+from design.units import G
 
-MIN_POINTS = 4  # a cubic B-spline needs at least 4 points per axis
+MIN_POINTS = 3  # per axis: cubic splines on 4 or more points, quadratic on 3
+
+
+def _degree(points: int) -> int:
+    """The spline degree on an axis of ``points`` nodes: cubic, or quadratic on three (the
+    transfer table's L/B axis: 5.5, 7, 8.5)."""
+    return min(3, points - 1)
 
 
 def _bspline(name: str, grids: list[np.ndarray], values: np.ndarray,
              box: list | None = None) -> ca.Function:
-    """The cubic interpolating B-spline of ``values`` on ``grids``; ``values`` may carry one
+    """The cubic interpolating B-spline of ``values`` on ``grids`` (quadratic along an axis
+    of three nodes, :func:`_degree`); ``values`` may carry one
     more, leading axis: several quantities on the same grid, one spline of that many
     outputs (CasADi then evaluates the basis once for all of them).
 
@@ -52,22 +62,22 @@ def _bspline(name: str, grids: list[np.ndarray], values: np.ndarray,
     # for a 5-D table); CasADi then evaluates it from knots and coefficients, with the
     # outputs varying fastest, then the first axis (Fortran order).
     coefficients = values
-    knots = []
-    for axis, g in enumerate(grids, start=1):
+    knots, degrees = [], [_degree(g.size) for g in grids]
+    for axis, (g, k) in enumerate(zip(grids, degrees), start=1):
         # The coefficients are linear in the values: the spline of the identity gives the
         # axis' inverse collocation matrix, applied to all the table's lines at once (a
         # small product; fitting the lines as right-hand sides took up to 0.15 s an axis)
-        basis = make_interp_spline(np.asarray(g, float), np.eye(g.size), k=3, axis=0,
+        basis = make_interp_spline(np.asarray(g, float), np.eye(g.size), k=k, axis=0,
                                    check_finite=False)
         coefficients = np.moveaxis(np.tensordot(basis.c, np.moveaxis(coefficients, axis, 0),
                                                 axes=(1, 0)), 0, axis)
         knots.append(np.asarray(basis.t, float))
     if box is not None:
-        knots, coefficients = _crop(knots, coefficients, box)
-    return _spline_function(name, knots, coefficients)
+        knots, coefficients = _crop(knots, coefficients, box, degrees)
+    return _spline_function(name, knots, coefficients, degrees)
 
 
-def _crop(knots: list[np.ndarray], coefficients: np.ndarray, box: list, degree: int = 3):
+def _crop(knots: list[np.ndarray], coefficients: np.ndarray, box: list, degrees: list):
     """The knots and coefficients of a tensor-product B-spline (coefficients' axis 0: the
     outputs) restricted to the knot intervals that cover each axis' range in ``box``
     (None: the whole axis), with a margin of 1e-6 of the axis for the solver's bound
@@ -75,7 +85,7 @@ def _crop(knots: list[np.ndarray], coefficients: np.ndarray, box: list, degree: 
     CasADi evaluates a spline on the knots t[degree] ... t[-degree - 1], so the cropped
     spline is the same function on the kept intervals."""
     knots, slices = list(knots), [slice(None)] * coefficients.ndim
-    for axis, limits in enumerate(box):
+    for axis, (limits, degree) in enumerate(zip(box, degrees)):
         if limits is None:
             continue
         t = knots[axis]
@@ -159,3 +169,104 @@ class TableInterpolants:
                  [k for k, _ in members])
                 for nodes, members in groups.items()]
         return self._cache[keys]
+
+    # ------------------------------------------------------------ one sea state
+    def sea_state_values(self, keys: dict, hull, froude, sea: dict) -> dict:
+        """Every (quantity, station) of ``keys`` (name -> key) at Froude number ``froude``
+        in the head sea of H13 ``sea["h13_m"]`` (the 1972 model): one call of each
+        multi-output spline, shared by the resistance and the limits."""
+        arg = ca.vertcat(hull.lb, hull.bt, hull.cb, froude, sea["h13_m"] / hull.lbp)
+        names, values = list(keys), {}
+        for spline, positions in self.stacked(keys.values()):
+            out = spline(arg)
+            values.update({names[k]: out[row] for row, k in enumerate(positions)})
+        return values
+
+    def sea_state_ranges(self, quantities, hull, froude, sea: dict) -> list[tuple]:
+        """(lo, expression, hi) for each table axis a sea state's arguments must stay in
+        (the B-splines return 0 outside their grid, silently)."""
+        return [(*self.table.common_range("froude", quantities), froude),
+                (*self.table.common_range("h13_over_lbp", quantities),
+                 sea["h13_m"] / hull.lbp)]
+
+
+# Peak periods Tp sqrt(g / LBP) of the climate splines: a geometric grid 3 % apart (the
+# statistics between two lattice lengths of design.climate_statistics, 2 % apart in LBP, are
+# 1 % apart in this period; tests/test_casadi_climate.py measures the spline's deviation
+# from ClimateStatistics)
+PERIOD_RATIO = 1.03
+
+
+class ClimateInterpolants:
+    """B-splines of a climate route's statistics
+    (:class:`design.climate_statistics.ClimateStatistics`) in (lb, bt, cb, froude,
+    ln(Tp sqrt(g / LBP))), per unit wave height: one multi-output spline per mean heading
+    (and spectrum: a climate of Hs alone is the fully developed PM sea), shared by every sea
+    state of that heading, times Hs / LBP (RMS values) or its square (the mean added
+    resistance) in :meth:`sea_state_values` (exact: the statistics are quadratic in Hs / LBP
+    at a given non-dimensional period).
+
+    ``box``: the hull axes' ranges (axis -> (lo, hi)) the designs stay in; the splines are
+    fitted on the transfer table's nodes covering it.
+    ``period_range``: the range of Tp sqrt(g / LBP) the route's sea states reach for the
+    lengths of the design space."""
+
+    def __init__(self, climate, box: dict, period_range: tuple[float, float]):
+        self.climate, self.box = climate, dict(box)
+        lo, hi = period_range
+        n = max(MIN_POINTS + 1, int(np.ceil(np.log(hi / lo) / np.log(PERIOD_RATIO))) + 1)
+        self.period_nd = np.geomspace(lo, hi, n)
+        axes = climate.transfer.axes
+        # the nodes whose added resistance the table holds (design.added_resistance_table)
+        self.hull_nodes = {a: np.flatnonzero(covering_nodes(axes[a], box[a]))
+                           for a in ("lb", "bt", "cb")}
+        self._cache: dict = {}
+
+    def _spline(self, keys: tuple, heading_deg: float, fully_developed: bool) -> ca.Function:
+        key = (keys, float(heading_deg), bool(fully_developed))
+        if key not in self._cache:
+            values = self.climate.unit_height_statistics(
+                list(keys), hull_nodes=self.hull_nodes, period_nd=self.period_nd,
+                heading_deg=heading_deg, fully_developed=fully_developed)
+            axes = self.climate.transfer.axes
+            grids = [axes[a][self.hull_nodes[a]] for a in ("lb", "bt", "cb")]
+            grids += [self.climate.froude, np.log(self.period_nd)]
+            box = [self.box[a] for a in ("lb", "bt", "cb")] + [None, None]
+            name = f"climate_{heading_deg:g}deg" + ("_pm" if fully_developed else "")
+            self._cache[key] = _bspline(name, grids, values, box)
+        return self._cache[key]
+
+    def sea_state_values(self, keys: dict, hull, froude, sea: dict) -> dict:
+        """Every (quantity, station) of ``keys`` (name -> key) at Froude number ``froude``
+        in the sea state ``sea`` (h13_m, tp_s: NaN for a climate of Hs alone, heading_deg)."""
+        heading, fully_developed, tp = _sea_key(sea)
+        spline = self._spline(tuple(keys.values()), heading, fully_developed)
+        out = spline(ca.vertcat(hull.lb, hull.bt, hull.cb, froude,
+                                ca.log(tp * ca.sqrt(G / hull.lbp))))
+        scale = sea["h13_m"] / hull.lbp
+        return {name: out[row] * (scale**2 if quantity == ADDED_RESISTANCE else scale)
+                for row, (name, (quantity, _)) in enumerate(keys.items())}
+
+    def sea_state_ranges(self, quantities, hull, froude, sea: dict) -> list[tuple]:
+        """(lo, expression, hi) for each spline axis a sea state's arguments must stay in."""
+        _, _, tp = _sea_key(sea)
+        return [(*self.climate.common_range("froude"), froude),
+                (float(self.period_nd[0]), tp * ca.sqrt(G / hull.lbp),
+                 float(self.period_nd[-1]))]
+
+
+def climate_periods(sea_states: dict) -> np.ndarray:
+    """The peak period [s] of each sea state (that of the fully developed PM sea where a
+    climate gives Hs alone), as :class:`design.climate_statistics.ClimateStatistics`."""
+    from design.climate_statistics import sea_rows
+
+    return sea_rows(np.asarray(sea_states["h13_m"], float),
+                    np.asarray(sea_states["tp_s"], float))[:, 1]
+
+
+def _sea_key(sea: dict):
+    """(mean heading, fully developed, peak period) of one sea state."""
+    tp = float(sea["tp_s"])
+    fully_developed = not np.isfinite(tp)
+    return float(sea["heading_deg"]), fully_developed, float(climate_periods(
+        {"h13_m": [sea["h13_m"]], "tp_s": [tp]})[0])

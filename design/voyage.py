@@ -78,28 +78,40 @@ def averages(speed, fuel_rate, route):
 
 
 def leg_means(values, route, course=True):
-    """Per leg of a climate route, the time-weighted mean of ``values`` (numpy, sea states
-    on the last axis) over the leg's own sea states, times the course factor (the speed
-    made good) unless ``course`` is False: array (..., legs)."""
+    """Per leg of a climate route, the time-weighted mean of ``values`` over the leg's own
+    sea states, times the course factor (the speed made good) unless ``course`` is False:
+    array (..., legs) for arrays (sea states on the last axis), a list of expressions for a
+    list of per-sea-state expressions (CasADi)."""
     import numpy as np
 
     leg, f, c = route.leg_index, route.fraction, route.course_factor
+    listed = isinstance(values, (list, tuple))
     out = []
     for k in range(len(route.legs)):
-        on = leg == k
+        on = np.flatnonzero(leg == k)
         t = f[on] / f[on].sum()                         # the leg's own time shares
-        out.append(values[..., on] @ (t * c[on] if course else t))
-    return np.stack(out, axis=-1)
+        w = t * c[on] if course else t
+        out.append(_sum(wi * values[i] for wi, i in zip(w, on)) if listed
+                   else values[..., on] @ w)
+    return out if listed else np.stack(out, axis=-1)
 
 
 def legs_by_distance(speed, fuel_rate, route):
     """Legs of lengths d_k, each with its time-weighted speed made good V_k and fuel rate
     r_k over its own sea states (:func:`leg_means`): the route's average speed
     sum d_k / sum (d_k / V_k) (total distance over total time) and its fuel per distance
-    sum (d_k / V_k) r_k / sum d_k."""
+    sum (d_k / V_k) r_k / sum d_k (numpy arrays or lists of expressions, as
+    :func:`leg_means`)."""
     d = route.leg_distance_m
-    hours = d / leg_means(speed, route)
-    average = d.sum() / hours.sum(axis=-1)
+    hours = [dk / vk for dk, vk in zip(d, _legs(leg_means(speed, route)))]
+    average = float(d.sum()) / _sum(hours)
     if fuel_rate is None:
         return average, None
-    return average, (hours * leg_means(fuel_rate, route, course=False)).sum(axis=-1) / d.sum()
+    rates = _legs(leg_means(fuel_rate, route, course=False))
+    return average, _sum(h * r for h, r in zip(hours, rates)) / float(d.sum())
+
+
+def _legs(per_leg):
+    """Leg k of :func:`leg_means`' result: [..., k] of an array, [k] of a list."""
+    return per_leg if isinstance(per_leg, list) else [per_leg[..., k]
+                                                       for k in range(per_leg.shape[-1])]

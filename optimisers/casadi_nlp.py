@@ -41,19 +41,18 @@ import pandas as pd
 
 from design import propeller as prop
 from design.engine import Engine, fuel_rate_kg_s
-from design.environment import Route
 from design.errors import ConvergenceError
 from design.hull import Hull, series60_hull
-from design.motion_limits import limit_name
+from design.motion_limits import CRITERIA, limit_name
 from design.seakeeping_table import STATION_ACC, SeakeepingTable
 from design.seaway import table_froude_number
 from design.ship_model import SPEED_BRACKET_MS, Method
 from design.ship_model.sea_curves import MODEL_QUANTITIES, TABLE_QUANTITIES
 from design.ship_model.stages import design_point_stage, limit_margins, operating_stage
-from design.units import KN, NAUTICAL_MILE, RHO_SEA_WATER as RHO, TONNE
-from design.voyage import fuel_per_distance, route_average_speed
+from design.units import G, KN, NAUTICAL_MILE, RHO_SEA_WATER as RHO, TONNE
+from design.voyage import averages, fuel_per_distance, route_average_speed
 from design.wind_loads import wind_speed_of_fully_developed_sea
-from design.splines import TableInterpolants
+from design.splines import ClimateInterpolants, TableInterpolants, climate_periods
 
 # the ship model's table quantities (design.ship_model.sea_curves), the cargo acceleration at
 # every station as its own spline output (one smooth margin per station)
@@ -62,74 +61,92 @@ SPLINE_KEYS = {**{k: v for k, v in TABLE_QUANTITIES.items() if k != "acc"},
                   for station in STATION_ACC}}
 
 
+# A sea state's regime in the NLP.  A 1972 histogram's are all sailing (each sea state's
+# limits must hold at some speed above the floor); on a climate the grid evaluator's
+# state of a design sets them (the active set of :func:`optimise`): where the limits are
+# exceeded even at the floor the ship sails at the floor (or below it, at its attainable
+# speed), the limits not imposed, and where it cannot make way it is hove to, no way made
+# good and the engine at its service power (design/ship_model/solve.py).
+SAILING, AT_FLOOR, HOVE_TO = "sailing", "at_floor", "hove_to"
+
+
 @dataclass
 class SeawayBlock:
     """The symbolic seaway model of one design inside an Opti problem."""
 
-    speeds: list  # V_i per sea state [m/s]
+    speeds: list  # V_i per sea state [m/s] (0 where hove to)
     average_speed: object  # route-averaged speed [m/s]
     fuel_per_metre: object  # kg/m over the route
     brake_power: list
     design: dict
-    advance_ratios: list = field(default_factory=list)  # J_i per sea state
+    # (sea state index, V_i, J_i) of the sea states with an operating point (not hove to)
+    operating: list = field(default_factory=list)
     design_variables: tuple = ()  # (V_d, J_d, P/D)
     constraints: dict = field(default_factory=dict)  # (limit name, sea state) -> constraint
+    regimes: tuple = ()  # per sea state: SAILING, AT_FLOOR or HOVE_TO
+    motion_backoff: object = None  # parameter (sea states): the motion margins' back-off
 
 
-def seaway_block(opti: ca.Opti, hull: Hull, power_w, *, route: Route, table: TableInterpolants,
-                 method: Method, engine: Engine, diameter, traditional: bool = False) -> SeawayBlock:
-    """Add one design's seaway model (variables and constraints) to ``opti``."""
+def sea_states_of(route) -> list[dict]:
+    """Each sea state of a route (a 1972 histogram or a climate route) as a dict: H13, Tp
+    (NaN: the fully developed sea), mean heading, true wind speed and angle."""
+    keys = ("h13_m", "tp_s", "heading_deg", "wind_speed_ms", "wind_angle_rad")
+    columns = [np.asarray(getattr(route, k), float) for k in keys]
+    return [dict(zip(keys, (float(c[i]) for c in columns))) for i in range(columns[0].size)]
+
+
+CALM_SEA = {"h13_m": 0.0, "tp_s": math.nan, "heading_deg": 180.0,
+            "wind_speed_ms": float(wind_speed_of_fully_developed_sea(0.0)),
+            "wind_angle_rad": 0.0}
+
+
+def seaway_block(opti: ca.Opti, hull: Hull, power_w, *, route, table, method: Method,
+                 engine: Engine, diameter, traditional: bool = False,
+                 regimes=None) -> SeawayBlock:
+    """Add one design's seaway model (variables and constraints) to ``opti``.
+
+    ``table``: the splines of the sea states' table quantities, a
+    :class:`design.splines.TableInterpolants` (a 1972 histogram) or
+    :class:`design.splines.ClimateInterpolants` (a climate route); ``regimes``: per sea
+    state SAILING (default), AT_FLOOR or HOVE_TO (see there)."""
     method = dataclasses.replace(method, traditional=traditional)
     p, limits = method.propulsion, method.limits
-    # the traditional way: one calm-water "sea state" (its H13 does not enter)
-    h13 = np.array([0.0]) if traditional else route.h13_m
-    fraction = np.array([1.0]) if traditional else route.fraction
+    # the traditional way: one calm-water "sea state" (the table does not enter)
+    seas = [CALM_SEA] if traditional else sea_states_of(route)
+    regimes = tuple([SAILING] * len(seas) if regimes is None or traditional else regimes)
     available = method.service_power_w(power_w)
-    design_h13 = 0.0 if traditional else method.design_sea_h13_m(route)
+    design_sea = CALM_SEA if traditional else route.design_sea_state(method.design_h13_m)
     block = SeawayBlock(speeds=[], average_speed=None, fuel_per_metre=None, brake_power=[],
-                        design={})
+                        design={}, regimes=regimes,
+                        motion_backoff=opti.parameter(len(seas)))
+    opti.set_value(block.motion_backoff, 0.0)
 
-    at_point: dict = {}
+    def table_values(speed, sea) -> dict:
+        """Every quantity of SPLINE_KEYS at one speed in one sea state."""
+        return table.sea_state_values(SPLINE_KEYS, hull, table_froude_number(speed, hull.lbp),
+                                      sea)
 
-    def table_values(speed, h) -> dict:
-        """Every quantity of SPLINE_KEYS at one speed and H13: one call of a
-        multi-output spline per table grid, shared by the resistance and the limits."""
-        key = (id(speed), float(h))
-        if key not in at_point:
-            fn = table_froude_number(speed, hull.lbp)
-            arg = ca.vertcat(hull.lb, hull.bt, hull.cb, fn, h / hull.lbp)
-            names = list(SPLINE_KEYS)
-            values = {}
-            for spline, positions in table.stacked(SPLINE_KEYS.values()):
-                out = spline(arg)
-                values.update({names[k]: out[row] for row, k in enumerate(positions)})
-            at_point[key] = values
-        return at_point[key]
-
-    # the Froude and H13/LBP ranges that every quantity used covers
-    fn_range = table.table.common_range("froude", MODEL_QUANTITIES)
-    h_range = table.table.common_range("h13_over_lbp", MODEL_QUANTITIES)
-
-    def keep_in_table(speed, h):
+    def keep_in_table(speed, sea):
+        """The table's ranges (the splines return 0 outside them, silently); a range the
+        variables cannot leave (H13/LBP for a fixed LBP) needs no constraint."""
         if traditional:  # the table is not used
             return
         fn = table_froude_number(speed, hull.lbp)
-        opti.subject_to(opti.bounded(fn_range[0], fn, fn_range[1]))
-        # H13/LBP is fixed for a fixed LBP; with the LBP a variable it must stay in range
-        ratio = h / hull.lbp
-        if ca.depends_on(ratio, opti.x):
-            opti.subject_to(opti.bounded(h_range[0], ratio, h_range[1]))
+        for lo, value, hi in table.sea_state_ranges(MODEL_QUANTITIES, hull, fn, sea):
+            if ca.depends_on(value, opti.x):
+                opti.subject_to(opti.bounded(lo, value, hi))
 
     # -------------------------------------------------------------- design point
     v_d, j_d, pitch = opti.variable(), opti.variable(), opti.variable()
     opti.subject_to(opti.bounded(SPEED_BRACKET_MS[0], v_d, SPEED_BRACKET_MS[1]))
     opti.subject_to(opti.bounded(0.05, j_d, 1.6))
     opti.subject_to(opti.bounded(p.pitch_ratio_bounds[0], pitch, p.pitch_ratio_bounds[1]))
-    keep_in_table(v_d, design_h13)
-    added_d = [] if traditional else [table_values(v_d, design_h13)["added"]]
+    keep_in_table(v_d, design_sea)
+    added_d = [] if traditional else [table_values(v_d, design_sea)["added"]]
     hull_values = ca.vertcat(*(getattr(hull, f) for f in HULL_FIELDS))
     design = _DesignPointFunction(hull.rho, method, traditional)(
-        v_d, j_d, pitch, design_h13, hull_values, diameter, available, ca.vertcat(*added_d))
+        v_d, j_d, pitch, design_sea["wind_speed_ms"], hull_values, diameter, available,
+        ca.vertcat(*added_d))
     for residual in ("thrust_balance", "eta0_stationarity", "power_balance"):
         opti.subject_to(design[residual] == 0)
     w, t, eta_r, rn, n_d = (design[k] for k in ("wake", "thrust_deduction", "eta_r",
@@ -140,28 +157,47 @@ def seaway_block(opti: ca.Opti, hull: Hull, power_w, *, route: Route, table: Tab
 
     # -------------------------------------------------------------- sea states
     fuel_rates = []
-    sea_state = _SeaStateFunction(hull.rho, method, engine.kind, traditional)
+    functions: dict = {}  # wind angle -> the sea state's function
     point = ca.vertcat(w, t, eta_r, rn, pitch, diameter, available, n_d)
-    for i, h in enumerate(h13):
+    for i, (sea, regime) in enumerate(zip(seas, regimes)):
+        if regime == HOVE_TO:  # no way made good, the engine at its service power
+            block.speeds.append(0.0)
+            block.brake_power.append(available)
+            fuel_rates.append(fuel_rate_kg_s(engine, available, power_w)[0])
+            continue
+        angle = sea["wind_angle_rad"]
+        if angle not in functions:
+            functions[angle] = _SeaStateFunction(hull.rho, method, engine.kind, traditional,
+                                                 angle)
+        sea_state = functions[angle]
         v, j = opti.variable(), opti.variable()
-        opti.subject_to(opti.bounded(limits.minimum_speed_ms, v, SPEED_BRACKET_MS[1]))
+        if regime == SAILING:
+            opti.subject_to(opti.bounded(limits.minimum_speed_ms, v, SPEED_BRACKET_MS[1]))
+        else:  # at the floor, or below it at the attainable speed
+            opti.subject_to(opti.bounded(SPEED_BRACKET_MS[0], v, limits.minimum_speed_ms))
         opti.subject_to(opti.bounded(0.02, j, 1.6))
-        keep_in_table(v, h)
-        tables = [] if traditional else [table_values(v, h)[k] for k in SPLINE_KEYS]
-        out = sea_state(v, j, h, hull_values, point, ca.vertcat(*tables))
+        keep_in_table(v, sea)
+        tables = [] if traditional else list(table_values(v, sea).values())
+        out = sea_state(v, j, sea["wind_speed_ms"], hull_values, point, ca.vertcat(*tables))
         opti.subject_to(out["thrust_balance"] == 0)
         margins = out["margins"]
         for k, name in enumerate(sea_state.margin_names):
-            g = margins[k] >= 0
+            motion = limit_name(name) in CRITERIA
+            if motion and regime != SAILING:
+                continue
+            g = margins[k] >= (block.motion_backoff[i] if motion else 0.0)
             block.constraints[(name, i)] = g
             opti.subject_to(g)
         brake = out["brake_power"]
         block.speeds.append(v)
-        block.advance_ratios.append(j)
+        block.operating.append((i, v, j))
         block.brake_power.append(brake)
         fuel_rates.append(fuel_rate_kg_s(engine, brake, power_w)[0])
-    block.average_speed = route_average_speed(block.speeds, fraction)
-    block.fuel_per_metre = fuel_per_distance(block.speeds, fraction, fuel_rates)
+    if traditional:
+        block.average_speed = route_average_speed(block.speeds, [1.0])
+        block.fuel_per_metre = fuel_per_distance(block.speeds, [1.0], fuel_rates)
+    else:
+        block.average_speed, block.fuel_per_metre = averages(block.speeds, fuel_rates, route)
     block.design_variables = (v_d, j_d, pitch)
     return block
 
@@ -172,21 +208,21 @@ HULL_FIELDS = tuple(f.name for f in dataclasses.fields(Hull) if f.name != "rho")
 class _DesignPointFunction:
     """The design point of :func:`seaway_block` (METHOD 1.4: w, t, eta_R and Rn at V_d,
     the thrust balance on the design sea's loading, d eta0 / d(P/D) = 0 along it, brake
-    power = available power) as a CasADi SX function of V_d, J_d, P/D, the design H13, the
-    hull, D, the available power and the table's added resistance there (none for the
-    traditional design): the design functions traced with SX symbols, as
-    :class:`_SeaStateFunction`."""
+    power = available power) as a CasADi SX function of V_d, J_d, P/D, the design sea's
+    wind speed (from ahead), the hull, D, the available power and the table's added
+    resistance there (none for the traditional design): the design functions traced with
+    SX symbols, as :class:`_SeaStateFunction`."""
 
     def __init__(self, rho, method: Method, traditional: bool):
         p = method.propulsion
-        v_d, j_d, pitch, h = (ca.SX.sym(n) for n in ("v_d", "j_d", "pitch", "h13"))
+        v_d, j_d, pitch, wind = (ca.SX.sym(n) for n in ("v_d", "j_d", "pitch", "wind"))
         hull_sx = ca.SX.sym("hull", len(HULL_FIELDS))
         diameter, available = ca.SX.sym("diameter"), ca.SX.sym("available")
         added = ca.SX.sym("added", 0 if traditional else 1)
         hull = Hull(**{f: hull_sx[k] for k, f in enumerate(HULL_FIELDS)}, rho=rho)
         stage = design_point_stage(v_d, j_d, pitch, hull=hull, method=method,
                                    diameter=diameter, service_power_w=available,
-                                   wind_speed_ms=wind_speed_of_fully_developed_sea(h),
+                                   wind_speed_ms=wind,
                                    added_resistance_nd=None if traditional else added)
         # the pitch rule's smooth form: eta0 stationary in P/D along the loading curve
         stationarity = prop.efficiency_stationarity(j_d, pitch, stage["loading"], p.area_ratio,
@@ -195,35 +231,37 @@ class _DesignPointFunction:
                **{k: stage[k] for k in ("power_balance", "wake", "thrust_deduction", "eta_r",
                                         "reynolds", "n", "eta0", "propulsive_efficiency")}}
         self.function = ca.Function(
-            "design_point", [v_d, j_d, pitch, h, hull_sx, diameter, available, added],
+            "design_point", [v_d, j_d, pitch, wind, hull_sx, diameter, available, added],
             list(out.values()),
-            ["v_d", "j_d", "pitch", "h13", "hull", "diameter", "available", "added"],
+            ["v_d", "j_d", "pitch", "wind", "hull", "diameter", "available", "added"],
             list(out))
 
-    def __call__(self, v_d, j_d, pitch, h, hull, diameter, available, added) -> dict:
-        return self.function.call({"v_d": v_d, "j_d": j_d, "pitch": pitch, "h13": h,
+    def __call__(self, v_d, j_d, pitch, wind, hull, diameter, available, added) -> dict:
+        return self.function.call({"v_d": v_d, "j_d": j_d, "pitch": pitch, "wind": wind,
                                    "hull": hull, "diameter": diameter,
                                    "available": available, "added": added})
 
 
 class _SeaStateFunction:
     """One sea state of :func:`seaway_block` (thrust balance, engine and motion-limit
-    margins, brake power) as a CasADi SX function of the speed V, advance ratio J, H13, the
-    hull, the design point's (w, t, eta_R, Rn, P/D, D, available power, n_d) and the table
-    quantities there (SPLINE_KEYS' order): the same design functions traced once with
-    SX symbols for all the sea states (instead of once each with the NLP's MX symbols),
-    and evaluated by CasADi's scalar virtual machine inside the NLP."""
+    margins, brake power) as a CasADi SX function of the speed V, advance ratio J, the true
+    wind speed (from ``wind_angle_rad``, fixed: the wind loads' head-wind form is exact at
+    0), the hull, the design point's (w, t, eta_R, Rn, P/D, D, available power, n_d) and
+    the table quantities there (SPLINE_KEYS' order): the same design functions traced once
+    with SX symbols for all the sea states of that wind angle (instead of once each with
+    the NLP's MX symbols), and evaluated by CasADi's scalar virtual machine inside the NLP."""
 
-    def __init__(self, rho, method: Method, engine_kind: str, traditional: bool):
-        v, j, h = ca.SX.sym("v"), ca.SX.sym("j"), ca.SX.sym("h13")
+    def __init__(self, rho, method: Method, engine_kind: str, traditional: bool,
+                 wind_angle_rad: float = 0.0):
+        v, j, wind = ca.SX.sym("v"), ca.SX.sym("j"), ca.SX.sym("wind")
         hull_sx = ca.SX.sym("hull", len(HULL_FIELDS))
         point = ca.SX.sym("point", 8)
         tables = ca.SX.sym("tables", 0 if traditional else len(SPLINE_KEYS))
         hull = Hull(**{f: hull_sx[k] for k, f in enumerate(HULL_FIELDS)}, rho=rho)
         w, t, eta_r, rn, pitch, diameter, available, n_d = ca.vertsplit(point)
         values = dict(zip(SPLINE_KEYS, ca.vertsplit(tables)))
-        state = operating_stage(v, j, hull=hull, method=method,
-                                wind_speed_ms=wind_speed_of_fully_developed_sea(h),
+        state = operating_stage(v, j, hull=hull, method=method, wind_speed_ms=wind,
+                                wind_angle_rad=wind_angle_rad,
                                 added_resistance_nd=values.get("added"), wake=w,
                                 thrust_deduction=t, eta_r=eta_r, reynolds=rn, pitch_ratio=pitch,
                                 diameter=diameter)
@@ -237,14 +275,14 @@ class _SeaStateFunction:
         c_balance = state["thrust_balance"]
         self.margin_names = [name for name, _ in margins]
         self.function = ca.Function(
-            "sea_state", [v, j, h, hull_sx, point, tables],
+            "sea_state", [v, j, wind, hull_sx, point, tables],
             [c_balance, ca.vertcat(*(m for _, m in margins)), brake],
-            ["v", "j", "h13", "hull", "point", "tables"],
+            ["v", "j", "wind", "hull", "point", "tables"],
             ["thrust_balance", "margins", "brake_power"])
 
-    def __call__(self, v, j, h, hull, point, tables) -> dict:
-        return self.function.call({"v": v, "j": j, "h13": h, "hull": hull, "point": point,
-                                   "tables": tables})
+    def __call__(self, v, j, wind, hull, point, tables) -> dict:
+        return self.function.call({"v": v, "j": j, "wind": wind, "hull": hull,
+                                   "point": point, "tables": tables})
 
 
 # ============================================================================ the optimiser
@@ -283,7 +321,7 @@ class _Nlp:
         self.opti.set_value(self.fleet_bounds[1], bounds[1])
 
 
-def _build(problem, traditional: bool) -> _Nlp:
+def _build(problem, traditional: bool, regimes=None) -> _Nlp:
     from optimisers.objective import economics_and_criterion, fuel_per_round_trip_t
 
     opti = ca.Opti()
@@ -316,9 +354,10 @@ def _build(problem, traditional: bool) -> _Nlp:
     # the table's hull axes are the design variables, held in their bounds by IPOPT: the
     # table splines need only cover those ranges
     hull_box = {axis: bounds[axis] for axis in ("lb", "bt", "cb")}
-    block = seaway_block(opti, hull, power_kw * 1e3, route=problem.route,
-                         table=_interpolants(problem.table, hull_box), method=problem.method,
-                         engine=engine, diameter=diameter, traditional=traditional)
+    table = None if traditional else _interpolants(problem, hull_box)
+    block = seaway_block(opti, hull, power_kw * 1e3, route=problem.route, table=table,
+                         method=problem.method, engine=engine, diameter=diameter,
+                         traditional=traditional, regimes=regimes)
     n_ships = None
     if problem.fleet_mode:
         # the fleet size is a variable between two parameters: free (relaxed) first, then
@@ -352,12 +391,27 @@ def _build(problem, traditional: bool) -> _Nlp:
 
 
 @functools.lru_cache(maxsize=4)
-def _interpolants_cached(table_id: int, table: SeakeepingTable, box: tuple) -> TableInterpolants:
-    return TableInterpolants(table, dict(box))
+def _interpolants_cached(table_id: int, table, box: tuple, period_range: tuple):
+    if isinstance(table, SeakeepingTable):
+        return TableInterpolants(table, dict(box))
+    return ClimateInterpolants(table, dict(box), period_range)
 
 
-def _interpolants(table: SeakeepingTable, box: dict) -> TableInterpolants:
-    return _interpolants_cached(id(table), table, tuple(sorted(box.items())))
+def _interpolants(problem, box: dict):
+    """The splines of the problem's table: of the statistics table (a 1972 histogram), or
+    of a climate route's statistics over the peak periods Tp sqrt(g / LBP) its sea states
+    reach for the lengths of the design space (and 2 % beyond, for the solver's
+    excursions)."""
+    period_range = ()
+    if not isinstance(problem.table, SeakeepingTable):
+        lbp_lo, lbp_hi = problem.lbp_range()
+        route, design = problem.route, problem.route.design_sea_state(problem.method.design_h13_m)
+        tp = climate_periods({"h13_m": np.append(route.h13_m, design["h13_m"]),
+                              "tp_s": np.append(route.tp_s, design["tp_s"])})
+        period_range = (float(tp.min() * math.sqrt(G / lbp_hi)) / 1.02,
+                        float(tp.max() * math.sqrt(G / lbp_lo)) * 1.02)
+    return _interpolants_cached(id(problem.table), problem.table, tuple(sorted(box.items())),
+                                period_range)
 
 
 def _seeds(problem, traditional: bool, n_starts: int):
@@ -382,20 +436,38 @@ def _seeds(problem, traditional: bool, n_starts: int):
 
 
 def _seed_states(problem, seeds: pd.DataFrame, traditional: bool) -> list[dict]:
-    """The ship model's state at each seed design (design point, speeds, J), for warm
-    starts: one batch for all the seeds."""
+    """The ship model's state at each seed design (design point, speeds, J, each sea
+    state's regime and smallest motion margin at the floor), for warm starts and the
+    active set: one batch for all the seeds."""
     from optimisers.evaluate_batch import design_arrays, ship_model
 
     frame = pd.DataFrame({v: seeds[v].to_numpy(dtype=float) for v in problem.variable_names})
     x = design_arrays(problem, frame)
     ds = ship_model(problem, x, traditional)
+    regimes = _regimes(problem, ds, traditional)
     return [{"lbp_m": float(x["lbp_m"][i]),
              "v_motion": ds["speed_with_motions_kn"].values[i] * KN,
              "sea_advance_ratio": ds["advance_ratio_with_motions"].values[i],
              "speed": float(ds["design_speed_kn"].values[i]) * KN,
              "advance_ratio": float(ds["design_advance_ratio"].values[i]),
-             "pitch_ratio": float(ds["design_pitch_ratio"].values[i])}
+             "pitch_ratio": float(ds["design_pitch_ratio"].values[i]),
+             "regimes": regimes[i],
+             "floor_margin": ds["motion_margin_at_floor"].values[i]}
             for i in range(len(frame))]
+
+
+def _regimes(problem, ds, traditional: bool) -> np.ndarray:
+    """Each design's (rows) sea states' regimes in the grid evaluator's result ``ds``: on
+    a climate route (shares of the time) HOVE_TO where hove to, AT_FLOOR where the limits
+    are exceeded at the floor or the attainable speed lies below it, else SAILING; a 1972
+    histogram's all SAILING (its feasibility: every sea state's limits held)."""
+    shape = ds["speed_with_motions_kn"].shape
+    if traditional or problem.route.averaging != "time":
+        return np.full(shape, SAILING, dtype=object)
+    floor = problem.method.limits.minimum_speed_ms
+    slow = ds["speed_resistance_only_kn"].values * KN < floor
+    out = np.where(ds["limits_violated_at_floor"].values | slow, AT_FLOOR, SAILING)
+    return np.where(ds["hove_to"].values, HOVE_TO, out).astype(object)
 
 
 def _warm_start(nlp: _Nlp, problem, row, seed: dict, traditional: bool):
@@ -407,12 +479,9 @@ def _warm_start(nlp: _Nlp, problem, row, seed: dict, traditional: bool):
         opti.set_initial(nlp.variables["_lbp"], seed["lbp_m"])
     for var, key in zip(block.design_variables, ("speed", "advance_ratio", "pitch_ratio")):
         opti.set_initial(var, seed[key])
-    speeds = seed["v_motion"] if not traditional else seed["v_motion"][:1]
-    js = seed["sea_advance_ratio"] if not traditional else seed["sea_advance_ratio"][:1]
-    for var, v in zip(block.speeds, speeds):
-        opti.set_initial(var, float(v))
-    for var, j in zip(block.advance_ratios, js):
-        opti.set_initial(var, float(j))
+    for i, v, j in block.operating:
+        opti.set_initial(v, float(seed["v_motion"][i]))
+        opti.set_initial(j, float(seed["sea_advance_ratio"][i]))
     opti.set_initial(opti.lam_g, 0.0)
     opti.set_value(nlp.objective_scale, max(abs(float(row["criterion"])), 1e-9))
     if nlp.fleet_bounds is not None:
@@ -426,34 +495,25 @@ def optimise(problem, traditional: bool = False, n_starts: int = N_STARTS) -> di
     Returns the design (the problem's variables), the criterion, per sea state the speed
     and the active limit with its Lagrange multiplier (criterion units per unit of the
     limit's margin), the feasibility constraints' multipliers, and the starts' outcomes.
-    The caller re-evaluates the design with the grid evaluator.
+    On a climate route each start is an active set over the sea states' regimes
+    (:func:`_active_set`).  The caller re-evaluates the design with the grid evaluator.
     """
     import time
 
     start = time.perf_counter()
     seeds = _seeds(problem, traditional, n_starts)
-    nlp = _build(problem, traditional)
-    outcomes, best_solution = [], None
+    outcomes, best = [], None
     states = _seed_states(problem, seeds, traditional)
     for (_, row), state in zip(seeds.iterrows(), states):
-        _warm_start(nlp, problem, row, state, traditional)
-        try:
-            sol = nlp.opti.solve()
-        except RuntimeError as err:
-            outcomes.append({"seed_criterion": float(row["criterion"]),
-                             "status": _failure_status(nlp, err)})
-            continue
-        value = float(sol.value(nlp.economics["criterion"]))
-        outcomes.append({"seed_criterion": float(row["criterion"]), "status":
-                         sol.stats()["return_status"], "criterion": value,
-                         "iterations": int(sol.stats()["iter_count"])})
-        if best_solution is None or problem.sign * value < problem.sign * best_solution[0]:
-            best_solution = (value, _extract(nlp, sol, problem, traditional))
-            best_solution[1]["_start"] = _start_values(nlp, sol)
-    if best_solution is None:
+        found, tried = _active_set(problem, traditional, row, state)
+        outcomes += tried
+        if found is not None and (best is None or problem.sign * found[0]
+                                  < problem.sign * best[0]):
+            best = found
+    if best is None:
         raise ConvergenceError("CasADi optimiser: IPOPT failed from every start "
                                f"({'; '.join(o['status'] for o in outcomes)})")
-    value, result = best_solution
+    value, result, nlp = best
     if problem.fleet_mode:
         value, result, integer_outcomes = _integer_fleet(nlp, problem, traditional, value,
                                                          result)
@@ -467,6 +527,84 @@ def optimise(problem, traditional: bool = False, n_starts: int = N_STARTS) -> di
     return result
 
 
+ACTIVE_SET_ROUNDS = 5
+
+
+def _active_set(problem, traditional: bool, row, state: dict):
+    """One start: (criterion, result, NLP) of its solution, or None, and its outcomes.
+
+    On a climate route the time share of the sea states where the limits are exceeded at
+    the floor (or the ship hove to) must stay within the allowance: a combinatorial
+    condition, which the NLP meets by an active set.  The NLP is built with the regimes of
+    the grid evaluator at the seed (the limits imposed where it sails, not where it is at
+    the floor or hove to) and solved; the grid evaluator's regimes at the solution are
+    then compared and, where they differ, taken and the NLP solved again (from the grid
+    evaluator's state there), until they agree.  A sea state the grid evaluator puts at
+    the floor that the NLP had sailing within its limits (the splines against the grid's
+    interpolation), where taking it would exceed the allowance, stays sailing with its
+    motion margins backed off by the grid's shortfall there (times a safety factor, as
+    :func:`_consistent`).  A 1972 histogram's sea states all sail: one round."""
+    regimes, backoff = state["regimes"], np.zeros(len(state["regimes"]))
+    outcomes, found = [], None
+    climate = not traditional and problem.route.averaging == "time"
+    for round_ in range(ACTIVE_SET_ROUNDS if climate else 1):
+        nlp = _build(problem, traditional, regimes)
+        nlp.opti.set_value(nlp.block.motion_backoff, backoff)
+        _warm_start(nlp, problem, row, state, traditional)
+        outcome = {"seed_criterion": float(row["criterion"])}
+        if climate:
+            outcome.update(active_set_round=round_ + 1, **_regime_counts(regimes))
+        try:
+            sol = nlp.opti.solve()
+        except RuntimeError as err:
+            outcomes.append({**outcome, "status": _failure_status(nlp, err)})
+            break
+        value = float(sol.value(nlp.economics["criterion"]))
+        outcomes.append({**outcome, "status": sol.stats()["return_status"], "criterion": value,
+                         "iterations": int(sol.stats()["iter_count"])})
+        result = _extract(nlp, sol, problem, traditional)
+        result["_start"] = _start_values(nlp, sol)
+        found = (value, result, nlp)
+        if not climate:
+            break
+        design = pd.DataFrame({v: [result["design"][v]] for v in problem.variable_names})
+        state = _seed_states(problem, design, traditional)[0]
+        new, backoff = _next_regimes(problem, regimes, state, backoff)
+        if tuple(new) == tuple(regimes):
+            break
+        regimes = new
+        row = pd.Series({**result["design"], "criterion": value,
+                         "fleet_ships_relaxed": result["fleet_ships_relaxed"]})
+    return found, outcomes
+
+
+def _regime_counts(regimes) -> dict:
+    regimes = np.asarray(regimes, dtype=object)
+    return {"sea_states_at_floor": int(np.sum(regimes == AT_FLOOR)),
+            "sea_states_hove_to": int(np.sum(regimes == HOVE_TO))}
+
+
+def _next_regimes(problem, regimes, state: dict, backoff: np.ndarray):
+    """The grid evaluator's regimes at the NLP's solution (``state``), except for sea
+    states it newly puts at the floor when taking them would exceed the allowed share of
+    the time: those stay sailing, their motion margins backed off (see
+    :func:`_active_set`)."""
+    f = problem.route.fraction
+    new = np.array(state["regimes"], dtype=object)
+    allowed = problem.method.max_time_share_limits_exceeded
+    if f[new != SAILING].sum() > allowed:
+        newly = (new == AT_FLOOR) & (np.asarray(regimes, dtype=object) == SAILING)
+        gap = np.nan_to_num(-np.asarray(state["floor_margin"], float), nan=0.0)
+        backoff = np.where(newly, backoff + BACKOFF_SAFETY * np.maximum(gap, 0.0), backoff)
+        new[newly] = SAILING
+    return new, backoff
+
+
+def _value(sol, x) -> float:
+    """A solution's value of an expression (or of a constant: a hove-to speed)."""
+    return float(x) if isinstance(x, (int, float)) else float(sol.value(x))
+
+
 def _extract(nlp: _Nlp, sol, problem, traditional: bool) -> dict:
     block = nlp.block
     scale = float(sol.value(nlp.objective_scale))
@@ -478,16 +616,19 @@ def _extract(nlp: _Nlp, sol, problem, traditional: bool) -> dict:
     design = {name: _in_bounds(float(sol.value(var)), problem.bounds.get(name))
               for name, var in nlp.variables.items() if not name.startswith("_")}
     sea_states = []
-    h13 = [0.0] if traditional else problem.route.h13_m
-    for i, h in enumerate(h13):
+    seas = [CALM_SEA] if traditional else sea_states_of(problem.route)
+    floor = problem.method.limits.minimum_speed_ms
+    for i, (sea, regime) in enumerate(zip(seas, block.regimes)):
         active = {name: multiplier(g) for (name, j), g in block.constraints.items() if j == i}
         binding = max(active, key=lambda k: abs(active[k])) if active else None
-        speed = float(sol.value(block.speeds[i]))
+        speed = _value(sol, block.speeds[i])
         if binding is not None and abs(active[binding]) < 1e-9 * abs(scale):
             binding = None
-        if binding is None and speed <= problem.method.limits.minimum_speed_ms * (1 + 1e-6):
+        if binding is None and regime != HOVE_TO and speed <= floor * (1 + 1e-6):
             binding = "minimum_speed"
-        sea_states.append({"h13_m": float(h), "speed_kn": speed / KN,
+        sea_states.append({"h13_m": sea["h13_m"], "tp_s": sea["tp_s"],
+                           "heading_deg": sea["heading_deg"], "regime": regime,
+                           "speed_kn": speed / KN,
                            "binding_limit": None if binding is None else limit_name(binding),
                            "multipliers": active})
     v_d, j_d, pitch = block.design_variables

@@ -238,7 +238,7 @@ class DesignProblem:
             notes += self._within_table(name, name, *b[name], f"design_space.{name}")
         if self.route.averaging == "time":  # climate statistics: no sea axis to leave
             return notes
-        lbp_lo, lbp_hi = self._lbp_range()
+        lbp_lo, lbp_hi = self.lbp_range()
         design_h13 = self.method.design_sea_h13_m(self.route)
         h13 = np.append(self.route.h13_m, design_h13)
         ratio = (float(h13.min()) / lbp_hi, float(h13.max()) / lbp_lo)
@@ -258,7 +258,7 @@ class DesignProblem:
                             "(allow_extrapolation = true)")
         return [text + "; extrapolated (allowed by the study), flagged in the results"]
 
-    def _lbp_range(self) -> tuple[float, float]:
+    def lbp_range(self) -> tuple[float, float]:
         """LBP range of the space: the size relations are monotone in every variable, so
         the corners of the bounds box bound it."""
         b = self.bounds

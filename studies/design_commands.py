@@ -601,10 +601,6 @@ def _casadi_solver():
     def solve(problem, traditional):
         from optimisers.evaluate_batch import evaluate_batch
 
-        if problem.full_route is not None:
-            raise UserError("the CasADi optimiser runs the head-sea H13 histograms of the "
-                            "1972 model; a route of wave climates ([[route.legs]]) is "
-                            "searched with --method grid")
         result = dict(casadi_optimise(problem, traditional=traditional))
         design = result.get("design") or {}
         missing = [v for v in problem.variable_names if v not in design]

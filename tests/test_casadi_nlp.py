@@ -94,7 +94,7 @@ def test_nlp_reproduces_the_voluntary_speed_reduction(table):
     block = seaway_block(opti, h, power, route=route, table=TableInterpolants(table),
                          method=method, engine=engine, diameter=0.7 * h.draft)
     opti.minimize(-block.average_speed / KN)
-    for v, j in zip(block.speeds, block.advance_ratios):
+    for _, v, j in block.operating:
         opti.set_initial(v, 15 * KN)
         opti.set_initial(j, 0.55)
     for var, value in zip(block.design_variables, (19 * KN, 0.55, 0.8)):
