@@ -170,24 +170,36 @@ class TableInterpolants:
                 for nodes, members in groups.items()]
         return self._cache[keys]
 
-    # ------------------------------------------------------------ one sea state
-    def sea_state_values(self, keys: dict, hull, froude, sea: dict) -> dict:
+    # ------------------------------------------------------------ sea states
+    # A sea state's splines are chosen by its ``group`` (numbers) and evaluated at its
+    # ``parameters`` (numbers, or symbols of a function mapped over sea states); here the
+    # head sea of H13 (the 1972 model): one group, the parameter H13.
+    @staticmethod
+    def group(sea: dict):
+        return None
+
+    @staticmethod
+    def parameters(sea: dict) -> list[float]:
+        return [float(sea["h13_m"])]
+
+    def values_at(self, keys: dict, hull, froude, group, parameters) -> dict:
         """Every (quantity, station) of ``keys`` (name -> key) at Froude number ``froude``
-        in the head sea of H13 ``sea["h13_m"]`` (the 1972 model): one call of each
-        multi-output spline, shared by the resistance and the limits."""
-        arg = ca.vertcat(hull.lb, hull.bt, hull.cb, froude, sea["h13_m"] / hull.lbp)
+        in the sea state of ``parameters``: one call of each multi-output spline, shared
+        by the resistance and the limits."""
+        arg = ca.vertcat(hull.lb, hull.bt, hull.cb, froude, parameters[0] / hull.lbp)
         names, values = list(keys), {}
         for spline, positions in self.stacked(keys.values()):
             out = spline(arg)
             values.update({names[k]: out[row] for row, k in enumerate(positions)})
         return values
 
-    def sea_state_ranges(self, quantities, hull, froude, sea: dict) -> list[tuple]:
-        """(lo, expression, hi) for each table axis a sea state's arguments must stay in
-        (the B-splines return 0 outside their grid, silently)."""
-        return [(*self.table.common_range("froude", quantities), froude),
-                (*self.table.common_range("h13_over_lbp", quantities),
-                 sea["h13_m"] / hull.lbp)]
+    def ranges_at(self, quantities, hull, froude, group, parameters) -> tuple[tuple, list]:
+        """The Froude range (lo, froude, hi), and (lo, expression, hi) for each other table
+        axis a sea state's arguments must stay in, functions of the LBP (the B-splines
+        return 0 outside their grid, silently); elementwise on rows of sea states."""
+        fn_lo, fn_hi = self.table.common_range("froude", quantities)
+        h_lo, h_hi = self.table.common_range("h13_over_lbp", quantities)
+        return (fn_lo, froude, fn_hi), [(h_lo, parameters[0, :] / hull.lbp, h_hi)]
 
 
 # Peak periods Tp sqrt(g / LBP) of the climate splines: a geometric grid 3 % apart (the
@@ -203,7 +215,7 @@ class ClimateInterpolants:
     ln(Tp sqrt(g / LBP))), per unit wave height: one multi-output spline per mean heading
     (and spectrum: a climate of Hs alone is the fully developed PM sea), shared by every sea
     state of that heading, times Hs / LBP (RMS values) or its square (the mean added
-    resistance) in :meth:`sea_state_values` (exact: the statistics are quadratic in Hs / LBP
+    resistance) in :meth:`values_at` (exact: the statistics are quadratic in Hs / LBP
     at a given non-dimensional period).
 
     ``box``: the hull axes' ranges (axis -> (lo, hi)) the designs stay in; the splines are
@@ -236,23 +248,36 @@ class ClimateInterpolants:
             self._cache[key] = _bspline(name, grids, values, box)
         return self._cache[key]
 
-    def sea_state_values(self, keys: dict, hull, froude, sea: dict) -> dict:
+    @staticmethod
+    def group(sea: dict):
+        """The spline of a sea state: its mean heading, and whether it is the fully
+        developed PM sea of a climate of Hs alone."""
+        heading, fully_developed, _ = _sea_key(sea)
+        return heading, fully_developed
+
+    @staticmethod
+    def parameters(sea: dict) -> list[float]:
+        """Hs and the peak period (that of the fully developed sea where Tp is NaN)."""
+        return [float(sea["h13_m"]), _sea_key(sea)[2]]
+
+    def values_at(self, keys: dict, hull, froude, group, parameters) -> dict:
         """Every (quantity, station) of ``keys`` (name -> key) at Froude number ``froude``
-        in the sea state ``sea`` (h13_m, tp_s: NaN for a climate of Hs alone, heading_deg)."""
-        heading, fully_developed, tp = _sea_key(sea)
-        spline = self._spline(tuple(keys.values()), heading, fully_developed)
+        in the sea state of ``parameters`` (Hs, Tp) of ``group``."""
+        hs, tp = parameters[0], parameters[1]
+        spline = self._spline(tuple(keys.values()), *group)
         out = spline(ca.vertcat(hull.lb, hull.bt, hull.cb, froude,
                                 ca.log(tp * ca.sqrt(G / hull.lbp))))
-        scale = sea["h13_m"] / hull.lbp
+        scale = hs / hull.lbp
         return {name: out[row] * (scale**2 if quantity == ADDED_RESISTANCE else scale)
                 for row, (name, (quantity, _)) in enumerate(keys.items())}
 
-    def sea_state_ranges(self, quantities, hull, froude, sea: dict) -> list[tuple]:
-        """(lo, expression, hi) for each spline axis a sea state's arguments must stay in."""
-        _, _, tp = _sea_key(sea)
-        return [(*self.climate.common_range("froude"), froude),
-                (float(self.period_nd[0]), tp * ca.sqrt(G / hull.lbp),
-                 float(self.period_nd[-1]))]
+    def ranges_at(self, quantities, hull, froude, group, parameters) -> tuple[tuple, list]:
+        """The Froude range (lo, froude, hi), and (lo, expression, hi) for the period axis,
+        a function of the LBP; elementwise on rows of sea states."""
+        fn_lo, fn_hi = self.climate.common_range("froude")
+        return (fn_lo, froude, fn_hi), [(float(self.period_nd[0]),
+                                         parameters[1, :] * ca.sqrt(G / hull.lbp),
+                                         float(self.period_nd[-1]))]
 
 
 def climate_periods(sea_states: dict) -> np.ndarray:

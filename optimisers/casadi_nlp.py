@@ -82,7 +82,8 @@ class SeawayBlock:
     # (sea state index, V_i, J_i) of the sea states with an operating point (not hove to)
     operating: list = field(default_factory=list)
     design_variables: tuple = ()  # (V_d, J_d, P/D)
-    constraints: dict = field(default_factory=dict)  # (limit name, sea state) -> constraint
+    # (limit name, sea state) -> (vector of constraints, index) (see constraint_dual)
+    constraints: dict = field(default_factory=dict)
     regimes: tuple = ()  # per sea state: SAILING, AT_FLOOR or HOVE_TO
     motion_backoff: object = None  # parameter (sea states): the motion margins' back-off
 
@@ -121,28 +122,30 @@ def seaway_block(opti: ca.Opti, hull: Hull, power_w, *, route, table, method: Me
                         motion_backoff=opti.parameter(len(seas)))
     opti.set_value(block.motion_backoff, 0.0)
 
-    def table_values(speed, sea) -> dict:
-        """Every quantity of SPLINE_KEYS at one speed in one sea state."""
-        return table.sea_state_values(SPLINE_KEYS, hull, table_froude_number(speed, hull.lbp),
-                                      sea)
+    # the table's ranges (the splines return 0 outside them, silently); those of H13/LBP
+    # or Tp sqrt(g/LBP) need constraints only if the LBP is free (a variable)
+    lbp_free = opti.nx > 0 and ca.depends_on(hull.lbp, opti.x)
 
-    def keep_in_table(speed, sea):
-        """The table's ranges (the splines return 0 outside them, silently); a range the
-        variables cannot leave (H13/LBP for a fixed LBP) needs no constraint."""
+    def keep_in_table(speeds, group, parameters):
         if traditional:  # the table is not used
             return
-        fn = table_froude_number(speed, hull.lbp)
-        for lo, value, hi in table.sea_state_ranges(MODEL_QUANTITIES, hull, fn, sea):
-            if ca.depends_on(value, opti.x):
-                opti.subject_to(opti.bounded(lo, value, hi))
+        fn = table_froude_number(speeds, hull.lbp)
+        froude, others = table.ranges_at(MODEL_QUANTITIES, hull, fn, group, parameters)
+        for lo, value, hi in [froude] + (others if lbp_free else []):
+            opti.subject_to(opti.bounded(lo, value, hi))
 
     # -------------------------------------------------------------- design point
     v_d, j_d, pitch = opti.variable(), opti.variable(), opti.variable()
     opti.subject_to(opti.bounded(SPEED_BRACKET_MS[0], v_d, SPEED_BRACKET_MS[1]))
     opti.subject_to(opti.bounded(0.05, j_d, 1.6))
     opti.subject_to(opti.bounded(p.pitch_ratio_bounds[0], pitch, p.pitch_ratio_bounds[1]))
-    keep_in_table(v_d, design_sea)
-    added_d = [] if traditional else [table_values(v_d, design_sea)["added"]]
+    added_d = []
+    if not traditional:
+        group, parameters = table.group(design_sea), ca.DM(table.parameters(design_sea))
+        keep_in_table(v_d, group, parameters)
+        added_d = [table.values_at({"added": SPLINE_KEYS["added"]}, hull,
+                                   table_froude_number(v_d, hull.lbp), group,
+                                   parameters)["added"]]
     hull_values = ca.vertcat(*(getattr(hull, f) for f in HULL_FIELDS))
     design = _DesignPointFunction(hull.rho, method, traditional)(
         v_d, j_d, pitch, design_sea["wind_speed_ms"], hull_values, diameter, available,
@@ -156,41 +159,66 @@ def seaway_block(opti: ca.Opti, hull: Hull, power_w, *, route, table, method: Me
                                               "reynolds", "propulsive_efficiency")}}
 
     # -------------------------------------------------------------- sea states
-    fuel_rates = []
-    functions: dict = {}  # wind angle -> the sea state's function
+    # Sea states of one spline group and wind angle share one function, mapped over them
+    # (a call per sea state would leave the NLP's Jacobian hundreds of call nodes to sweep)
     point = ca.vertcat(w, t, eta_r, rn, pitch, diameter, available, n_d)
+    groups: dict = {}
     for i, (sea, regime) in enumerate(zip(seas, regimes)):
-        if regime == HOVE_TO:  # no way made good, the engine at its service power
-            block.speeds.append(0.0)
-            block.brake_power.append(available)
-            fuel_rates.append(fuel_rate_kg_s(engine, available, power_w)[0])
-            continue
-        angle = sea["wind_angle_rad"]
-        if angle not in functions:
-            functions[angle] = _SeaStateFunction(hull.rho, method, engine.kind, traditional,
-                                                 angle)
-        sea_state = functions[angle]
-        v, j = opti.variable(), opti.variable()
-        if regime == SAILING:
-            opti.subject_to(opti.bounded(limits.minimum_speed_ms, v, SPEED_BRACKET_MS[1]))
-        else:  # at the floor, or below it at the attainable speed
-            opti.subject_to(opti.bounded(SPEED_BRACKET_MS[0], v, limits.minimum_speed_ms))
-        opti.subject_to(opti.bounded(0.02, j, 1.6))
-        keep_in_table(v, sea)
-        tables = [] if traditional else list(table_values(v, sea).values())
-        out = sea_state(v, j, sea["wind_speed_ms"], hull_values, point, ca.vertcat(*tables))
-        opti.subject_to(out["thrust_balance"] == 0)
-        margins = out["margins"]
-        for k, name in enumerate(sea_state.margin_names):
-            motion = limit_name(name) in CRITERIA
-            if motion and regime != SAILING:
-                continue
-            g = margins[k] >= (block.motion_backoff[i] if motion else 0.0)
-            block.constraints[(name, i)] = g
+        if regime != HOVE_TO:
+            key = (None if traditional else table.group(sea), sea["wind_angle_rad"])
+            groups.setdefault(key, []).append(i)
+    speed_of, brake_of = {}, {}
+    for (group, angle), members in groups.items():
+        n = len(members)
+        v = [opti.variable() for _ in members]
+        j = [opti.variable() for _ in members]
+        v_row, j_row = ca.horzcat(*v), ca.horzcat(*j)
+        sailing = [regimes[i] == SAILING for i in members]
+        floor = limits.minimum_speed_ms
+        opti.subject_to(opti.bounded(ca.DM([[floor if s else SPEED_BRACKET_MS[0]
+                                             for s in sailing]]), v_row,
+                                     ca.DM([[SPEED_BRACKET_MS[1] if s else floor
+                                             for s in sailing]])))
+        opti.subject_to(opti.bounded(0.02, j_row, 1.6))
+        parameters = ca.DM([[] if traditional else table.parameters(seas[i])
+                            for i in members]).T
+        keep_in_table(v_row, group, parameters)
+        function = _SeaStateFunction(hull.rho, method, engine.kind, traditional, angle,
+                                     None if traditional else (table, group))
+        mapped = function.function if n == 1 else function.function.map(n)
+        balance, margins, brake = mapped(v_row, j_row,
+                                         ca.DM([[seas[i]["wind_speed_ms"] for i in members]]),
+                                         parameters, hull_values, point)
+        opti.subject_to(balance == 0)
+        names = function.margin_names
+        motion = [k for k, name in enumerate(names) if limit_name(name) in CRITERIA]
+        engine_rows = [k for k in range(len(names)) if k not in motion]
+        # element-wise, as columns (Opti reads an inequality of matrices as semidefinite):
+        # element (r, c) at r + c * rows
+        g = ca.vec(margins[engine_rows, :]) >= 0
+        opti.subject_to(g)
+        block.constraints.update({(names[k], i): (g, r + c * len(engine_rows))
+                                  for r, k in enumerate(engine_rows)
+                                  for c, i in enumerate(members)})
+        columns = [c for c, s in enumerate(sailing) if s]
+        if motion and columns:
+            backoff = ca.repmat(ca.horzcat(*(block.motion_backoff[members[c]]
+                                             for c in columns)), len(motion), 1)
+            g = ca.vec(margins[motion, columns]) >= ca.vec(backoff)
             opti.subject_to(g)
-        brake = out["brake_power"]
-        block.speeds.append(v)
-        block.operating.append((i, v, j))
+            block.constraints.update({(names[k], members[c]): (g, r + cc * len(motion))
+                                      for r, k in enumerate(motion)
+                                      for cc, c in enumerate(columns)})
+        for c, i in enumerate(members):
+            speed_of[i] = v[c]
+            brake_of[i] = brake[c]
+            block.operating.append((i, v[c], j[c]))
+    block.operating.sort(key=lambda entry: entry[0])
+    fuel_rates = []
+    for i, regime in enumerate(regimes):
+        # hove to: no way made good, the engine at its service power
+        brake = available if regime == HOVE_TO else brake_of[i]
+        block.speeds.append(0.0 if regime == HOVE_TO else speed_of[i])
         block.brake_power.append(brake)
         fuel_rates.append(fuel_rate_kg_s(engine, brake, power_w)[0])
     if traditional:
@@ -203,6 +231,19 @@ def seaway_block(opti: ca.Opti, hull: Hull, power_w, *, route, table, method: Me
 
 
 HULL_FIELDS = tuple(f.name for f in dataclasses.fields(Hull) if f.name != "rho")
+
+
+def constraint_dual(opti: ca.Opti, sol, g, cache: dict | None = None) -> float:
+    """The Lagrange multiplier of a constraint: ``g`` one of Opti's, or an element
+    (constraints, index) of a vector of constraints (:attr:`SeawayBlock.constraints`;
+    ``cache`` keeps each vector's multipliers, computed once)."""
+    if not isinstance(g, tuple):
+        return float(sol.value(opti.dual(g)))
+    g, index = g
+    cache = {} if cache is None else cache
+    if id(g) not in cache:
+        cache[id(g)] = np.asarray(sol.value(opti.dual(g)), float).ravel()
+    return float(cache[id(g)][index])
 
 
 class _DesignPointFunction:
@@ -243,16 +284,18 @@ class _DesignPointFunction:
 
 
 class _SeaStateFunction:
-    """One sea state of :func:`seaway_block` (thrust balance, engine and motion-limit
-    margins, brake power) as a CasADi SX function of the speed V, advance ratio J, the true
-    wind speed (from ``wind_angle_rad``, fixed: the wind loads' head-wind form is exact at
-    0), the hull, the design point's (w, t, eta_R, Rn, P/D, D, available power, n_d) and
-    the table quantities there (SPLINE_KEYS' order): the same design functions traced once
-    with SX symbols for all the sea states of that wind angle (instead of once each with
-    the NLP's MX symbols), and evaluated by CasADi's scalar virtual machine inside the NLP."""
+    """The sea states of one spline group and wind angle in :func:`seaway_block` (thrust
+    balance, engine and motion-limit margins, brake power) as one CasADi function of the
+    speed V, advance ratio J, the true wind speed (from ``wind_angle_rad``, fixed: the wind
+    loads' head-wind form is exact at 0), the sea state's table parameters (H13; or Hs and
+    Tp), the hull and the design point's (w, t, eta_R, Rn, P/D, D, available power, n_d),
+    mapped over the group's sea states.  The ship's relations are traced once with SX
+    symbols (evaluated by CasADi's scalar virtual machine); the table's splines (``table``:
+    the interpolants and the group; None for the traditional way) are called from an MX
+    function around them (CasADi's B-splines have no SX form)."""
 
     def __init__(self, rho, method: Method, engine_kind: str, traditional: bool,
-                 wind_angle_rad: float = 0.0):
+                 wind_angle_rad: float = 0.0, table=None):
         v, j, wind = ca.SX.sym("v"), ca.SX.sym("j"), ca.SX.sym("wind")
         hull_sx = ca.SX.sym("hull", len(HULL_FIELDS))
         point = ca.SX.sym("point", 8)
@@ -271,18 +314,28 @@ class _SeaStateFunction:
         margins = list(limit_margins(state, engine_kind=engine_kind, service_power_w=available,
                                      design_n=n_d, hull=hull, method=method,
                                      motion_values=motion).items())
-        brake = state["brake_power"]
-        c_balance = state["thrust_balance"]
         self.margin_names = [name for name, _ in margins]
-        self.function = ca.Function(
-            "sea_state", [v, j, wind, hull_sx, point, tables],
-            [c_balance, ca.vertcat(*(m for _, m in margins)), brake],
-            ["v", "j", "wind", "hull", "point", "tables"],
-            ["thrust_balance", "margins", "brake_power"])
-
-    def __call__(self, v, j, wind, hull, point, tables) -> dict:
-        return self.function.call({"v": v, "j": j, "wind": wind, "hull": hull,
-                                   "point": point, "tables": tables})
+        ship = ca.Function("ship_in_sea_state", [v, j, wind, hull_sx, point, tables],
+                           [state["thrust_balance"], ca.vertcat(*(m for _, m in margins)),
+                            state["brake_power"]])
+        # the table quantities at (V, sea state) around it
+        names = ["v", "j", "wind", "parameters", "hull", "point"]
+        outputs = ["thrust_balance", "margins", "brake_power"]
+        n_parameters = 0 if table is None else len(table[0].parameters(
+            {"h13_m": 1.0, "tp_s": 1.0, "heading_deg": 180.0}))
+        v, j, wind = ca.MX.sym("v"), ca.MX.sym("j"), ca.MX.sym("wind")
+        parameters = ca.MX.sym("parameters", n_parameters)
+        hull_mx, point_mx = ca.MX.sym("hull", len(HULL_FIELDS)), ca.MX.sym("point", 8)
+        quantities = ca.MX(0, 1)
+        if table is not None:
+            interpolants, group = table
+            hull = Hull(**{f: hull_mx[k] for k, f in enumerate(HULL_FIELDS)}, rho=rho)
+            at = interpolants.values_at(SPLINE_KEYS, hull, table_froude_number(v, hull.lbp),
+                                        group, parameters)
+            quantities = ca.vertcat(*(at[k] for k in SPLINE_KEYS))
+        self.function = ca.Function("sea_state", [v, j, wind, parameters, hull_mx, point_mx],
+                                    ship(v, j, wind, hull_mx, point_mx, quantities),
+                                    names, outputs)
 
 
 # ============================================================================ the optimiser
@@ -609,9 +662,11 @@ def _extract(nlp: _Nlp, sol, problem, traditional: bool) -> dict:
     block = nlp.block
     scale = float(sol.value(nlp.objective_scale))
 
+    duals: dict = {}
+
     def multiplier(g):
         # d(sign * criterion / scale) / d(constraint) -> criterion units per unit margin
-        return float(sol.value(nlp.opti.dual(g))) * scale
+        return constraint_dual(nlp.opti, sol, g, duals) * scale
 
     design = {name: _in_bounds(float(sol.value(var)), problem.bounds.get(name))
               for name, var in nlp.variables.items() if not name.startswith("_")}

@@ -12,7 +12,7 @@ from design.hull import series60_hull
 from design.ship_model import Alternatives, Method, ShipModel
 from design.units import FT, HP, KN
 from design.splines import TableInterpolants
-from optimisers.casadi_nlp import seaway_block
+from optimisers.casadi_nlp import constraint_dual, seaway_block
 from design.series60 import form_coefficients
 from seakeeping_tables.shipped import regenerated_table
 
@@ -112,7 +112,7 @@ def test_nlp_reproduces_the_voluntary_speed_reduction(table):
         float(ds["design_pitch_ratio"][0]), abs=0.03)
     # where the grid evaluator reduced speed for a motion limit, that limit is active here
     for i, binding in enumerate(ds["binding_limit"].values[0]):
-        duals = {name: abs(float(sol.value(opti.dual(g))))
+        duals = {name: abs(constraint_dual(opti, sol, g))
                  for (name, j), g in block.constraints.items() if j == i}
         top = max(duals, key=duals.get)
         if binding:
