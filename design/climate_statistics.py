@@ -299,6 +299,8 @@ class ClimateStatistics:
                  "spectrum_outside_share": stats.spectrum_outside_share.max(axis=(0, 1))}
         kept = self._diagnostics.setdefault(sea_key, {})
         for name, value in found.items():
+            if value is None:  # the added resistance alone was computed: no motion's share
+                continue
             kept[name] = value if name not in kept else np.maximum(kept[name], value)
 
 

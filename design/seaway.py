@@ -120,6 +120,14 @@ def thrust_loading(resistance, speed_ms, wake, thrust_deduction, diameter, rho):
     return resistance / ((1.0 - thrust_deduction) * rho * diameter**2 * va**2)
 
 
+def idle_loading(kt_over_j2):
+    """The thrust loading, where the ship needs no thrust held at zero: slowed down for the
+    motion limits in a following wind and sea that push harder than the hull resists, the
+    propeller idles at zero thrust (J at KT = 0) rather than brakes (a windmilling or
+    astern propeller is outside the open-water data).  numpy or CasADi."""
+    return bk.maximum(kt_over_j2, 0.0)
+
+
 def propeller_power(j, kq, speed_ms, wake, diameter, rho, eta_r):
     """Delivered power [W] and rate of turning n [1/s] at advance ratio J.
 

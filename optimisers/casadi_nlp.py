@@ -86,6 +86,7 @@ class SeawayBlock:
     constraints: dict = field(default_factory=dict)
     regimes: tuple = ()  # per sea state: SAILING, AT_FLOOR or HOVE_TO
     motion_backoff: object = None  # parameter (sea states): the motion margins' back-off
+    thrust_balance: dict = field(default_factory=dict)  # sea state -> KT - c J^2
 
 
 def sea_states_of(route) -> list[dict]:
@@ -212,6 +213,7 @@ def seaway_block(opti: ca.Opti, hull: Hull, power_w, *, route, table, method: Me
         for c, i in enumerate(members):
             speed_of[i] = v[c]
             brake_of[i] = brake[c]
+            block.thrust_balance[i] = balance[c]
             block.operating.append((i, v[c], j[c]))
     block.operating.sort(key=lambda entry: entry[0])
     fuel_rates = []
@@ -602,7 +604,8 @@ def _active_set(problem, traditional: bool, row, state: dict):
     climate = not traditional and problem.route.averaging == "time"
     for round_ in range(ACTIVE_SET_ROUNDS if climate else 1):
         nlp = _build(problem, traditional, regimes)
-        nlp.opti.set_value(nlp.block.motion_backoff, backoff)
+        if climate:
+            nlp.opti.set_value(nlp.block.motion_backoff, backoff)
         _warm_start(nlp, problem, row, state, traditional)
         outcome = {"seed_criterion": float(row["criterion"])}
         if climate:

@@ -21,7 +21,8 @@ import numpy as np
 from design import propeller as prop
 from design.engine import limit_revolutions
 from design.resistance import fouling_resistance_slope, wind_resistance_at_angle_slope
-from design.seaway import delivered_power_per_n3, speed_at_advance_ratio, thrust_loading
+from design.seaway import (delivered_power_per_n3, idle_loading, speed_at_advance_ratio,
+                           thrust_loading)
 from design.ship_model.hull_stage import HullStage, SpeedTable, compact
 from design.ship_model.settings import SPEED_BRACKET_MS
 
@@ -234,11 +235,3 @@ def advance_ratio_at(stage: HullStage, design: dict, speed, cells) -> np.ndarray
     c = idle_loading(thrust_loading(r, speed, wake, t, stage.diameter[hr], stage.rho))
     return prop.advance_ratio_for_loading(c, design["pitch_ratio"][i], stage.area_ratio,
                                           stage.blades, design["reynolds"][i])
-
-
-def idle_loading(kt_over_j2):
-    """The thrust loading, where the ship needs no thrust held at zero: slowed down for the
-    motion limits in a following wind and sea that push harder than the hull resists, the
-    propeller idles at zero thrust (J at KT = 0) rather than brakes (a windmilling or
-    astern propeller is outside the open-water data)."""
-    return np.maximum(kt_over_j2, 0.0)

@@ -33,13 +33,13 @@ from design.errors import OutOfRangeError
 from design.hull import Hull
 from design.motion_limits import CRITERIA
 from design.seakeeping_table import SeakeepingTable
-from design.seaway import (propeller_power, resistance_in_seaway, table_froude_number,
-                           thrust_loading)
+from design.seaway import (idle_loading, propeller_power, resistance_in_seaway,
+                           table_froude_number, thrust_loading)
 from design.ship_model.design_point import design_point
 from design.ship_model.hull_stage import HullStage, expand
 from design.ship_model.result import binding_names, ship_dataset
 from design.ship_model.sea_curves import margins_at
-from design.ship_model.sea_states import AttainableSpeed, advance_ratio_at, idle_loading
+from design.ship_model.sea_states import AttainableSpeed, advance_ratio_at
 from design.ship_model.settings import SPEED_BRACKET_MS, Alternatives, Method
 from design.ship_model.speed_reduction import speed_with_motion_limits
 from design.ship_model.stages import limit_margins, operating_stage

@@ -23,8 +23,9 @@ from design import backend as bk
 from design import propeller as prop
 from design.engine import engine_limit_margins
 from design.hull import Hull
-from design.seaway import (hull_propulsion_factors, propeller_power, propulsive_efficiency,
-                           resistance_in_seaway, revolutions, thrust_loading)
+from design.seaway import (hull_propulsion_factors, idle_loading, propeller_power,
+                           propulsive_efficiency, resistance_in_seaway, revolutions,
+                           thrust_loading)
 from design.ship_model.sea_curves import margins_from_table
 from design.ship_model.settings import Method
 
@@ -65,13 +66,15 @@ def operating_stage(v, j, *, hull: Hull, method: Method, wind_speed_ms, added_re
                     wake, thrust_deduction, eta_r, reynolds, pitch_ratio, diameter,
                     wind_angle_rad=0.0) -> dict:
     """The fixed propeller in a sea state at (V, J): resistance components [N] (``total``
-    their sum), ``thrust_balance`` = KT - c J^2 (zero where (V, J) is an operating point),
+    their sum), ``thrust_balance`` = KT - c J^2 (zero where (V, J) is an operating point;
+    c held at zero where the ship needs no thrust, :func:`design.seaway.idle_loading`),
     KT, KQ, n [1/s], brake power [W], eta0 and eta_D.  The true wind: ``wind_speed_ms``
     from ``wind_angle_rad`` (0 ahead)."""
     p, allow = method.propulsion, method.allowances
     parts = resistance_in_seaway(v, hull, allow, wind_speed_ms, added_resistance_nd,
                                  method.traditional, wind_angle_rad)
-    c = thrust_loading(parts["total"], v, wake, thrust_deduction, diameter, hull.rho)
+    c = idle_loading(thrust_loading(parts["total"], v, wake, thrust_deduction, diameter,
+                                    hull.rho))
     kt = prop.thrust_coefficient(j, pitch_ratio, p.area_ratio, p.blades, reynolds)
     kq = prop.torque_coefficient(j, pitch_ratio, p.area_ratio, p.blades, reynolds)
     pd, n = propeller_power(j, kq, v, wake, diameter, hull.rho, eta_r)
