@@ -1,0 +1,171 @@
+"""The CasADi optimiser on a route of wave climates (issue 12): the climate's statistics as
+splines per unit wave height against :class:`design.climate_statistics.ClimateStatistics`,
+the NLP at a fixed design against the grid evaluator (same physics, traced; the regimes
+of the sea states -- sailing, at the floor, hove to -- from the grid evaluator), and the
+route averages over legs written once for numpy and CasADi.
+
+The liner study on the IACS North Atlantic scatter diagram (JONSWAP, every heading,
+SNNM) reads the shipped table of transfer functions."""
+
+import dataclasses
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import pandas as pd
+import pytest
+
+from design.splines import ClimateInterpolants
+from design.units import KN
+from design.voyage import averages
+from design.hull import series60_hull
+from design.motion_limits import limit_name
+from design.units import RHO_SEA_WATER as RHO
+from optimisers.casadi_nlp import (AT_FLOOR, HOVE_TO, SAILING, SPLINE_KEYS, _interpolants,
+                                   _seed_states, constraint_dual, sea_states_of, seaway_block)
+from optimisers.evaluate_batch import design_arrays, ship_model
+
+ROOT = Path(__file__).resolve().parents[1]
+STUDY = ROOT / "studies" / "ny_rotterdam_liner_north_atlantic.toml"
+
+
+@pytest.fixture(scope="module")
+def problem():
+    from studies.builders import load_problem
+
+    full = load_problem(STUDY)
+    # one period per Hs class and heading (238 sea states): the NLP as the optimiser
+    # builds it, on fewer sea states
+    return dataclasses.replace(full, route=full.full_route.reduced(1))
+
+
+def _hull_box(problem):
+    return {a: problem.bounds[a] for a in ("lb", "bt", "cb")}
+
+
+def test_climate_splines_are_the_statistics_at_the_table_nodes(problem):
+    """At the transfer table's hull and Froude nodes the statistics of ClimateStatistics
+    are exact (multilinear between nodes, linear in log LBP between lattice lengths); the
+    splines, per unit wave height in Tp sqrt(g / LBP), must give them at any length and
+    sea state of the route: within 1e-3 of each curve's largest value."""
+    climate, route = problem.table, problem.route
+    interp = _interpolants(problem, _hull_box(problem))
+    assert isinstance(interp, ClimateInterpolants)
+    axes = climate.transfer.axes
+    lbp_lo, lbp_hi = problem.lbp_range()
+    rng = np.random.default_rng(11)
+    seas = sea_states_of(route)
+    worst = 0.0
+    # the nodes inside the box the splines are cropped to
+    inside = {a: [x for x in axes[a] if problem.bounds[a][0] <= x <= problem.bounds[a][1]]
+              for a in ("lb", "bt", "cb")}
+    for _ in range(25):
+        node = {a: float(rng.choice(inside[a])) for a in inside}
+        lbp = rng.uniform(lbp_lo, lbp_hi)
+        hull = problem.hull(np.array([lbp]), node["lb"], node["bt"], node["cb"])
+        k = int(rng.integers(len(seas)))
+        sea = seas[k]
+        froude = float(climate.froude[rng.integers(3, climate.froude.size - 1)])
+        values = interp.values_at(SPLINE_KEYS, hull, froude, interp.group(sea),
+                                  ca.DM(interp.parameters(sea)))
+        curves = climate.froude_curve_set(list(SPLINE_KEYS.values()), hull=hull,
+                                          h13_m=route.h13_m[k:k + 1], tp_s=route.tp_s[k:k + 1],
+                                          heading_deg=route.heading_deg[k:k + 1])
+        for name, c in zip(SPLINE_KEYS, curves):
+            exact = float(np.interp(froude, c.froude_nodes, c.values[0, 0]))
+            scale = float(np.abs(c.values[0, 0]).max())
+            worst = max(worst, abs(float(values[name]) - exact) / scale)
+    assert 0.0 < worst < 1e-3
+
+
+@pytest.fixture(scope="module")
+def at_fixed_design(problem):
+    """One design's seaway model in an NLP, the hull and power fixed (parameters) and the
+    sea states' regimes the grid evaluator's, maximising the route's average speed: each
+    sea state then sails at its first active limit (or at the floor, or is hove to)."""
+    design = {"lb": 6.6, "bt": 3.1, "cb": 0.7, "installed_power_kw": 7000.0}
+    frame = pd.DataFrame({v: [design[v]] for v in problem.variable_names})
+    state = _seed_states(problem, frame, False)[0]
+    x = design_arrays(problem, frame)
+    power = design["installed_power_kw"] * 1e3
+    opti = ca.Opti()
+    hull_p = opti.parameter(4)
+    opti.set_value(hull_p, [float(x["lbp_m"][0]), design["lb"], design["bt"], design["cb"]])
+    hull = series60_hull(hull_p[0], hull_p[1], hull_p[2], hull_p[3],
+                         depth_over_draft=problem.depth_over_draft,
+                         bow_depth_over_depth=problem.bow_depth_over_depth, rho=RHO)
+    block = seaway_block(opti, hull, power, route=problem.route,
+                         table=_interpolants(problem, _hull_box(problem)),
+                         method=problem.method, engine=problem.engine(np.array([power])),
+                         diameter=problem.method.propulsion.diameter_over_draft * hull.draft,
+                         regimes=state["regimes"])
+    opti.minimize(-block.average_speed / KN)
+    for i, v, j in block.operating:
+        opti.set_initial(v, float(state["v_motion"][i]))
+        opti.set_initial(j, float(state["sea_advance_ratio"][i]))
+    for var, key in zip(block.design_variables, ("speed", "advance_ratio", "pitch_ratio")):
+        opti.set_initial(var, state[key])
+    opti.solver("ipopt", {"print_time": False}, {"print_level": 0, "sb": "yes",
+                                                 "hessian_approximation": "limited-memory"})
+    sol = opti.solve()
+    ds = ship_model(problem, x, False)
+    return state, ds, opti, sol, block
+
+
+def test_nlp_at_a_fixed_design_reproduces_the_grid_evaluator(problem, at_fixed_design):
+    state, ds, opti, sol, block = at_fixed_design
+    regimes = np.asarray(state["regimes"], dtype=object)
+    assert (regimes == AT_FLOOR).any() and (regimes == SAILING).any()
+    nlp_speed = np.array([float(v) if isinstance(v, float) else float(sol.value(v))
+                          for v in block.speeds]) / KN
+    grid_speed = ds["speed_with_motions_kn"].values[0]
+    # cubic splines (NLP) against multilinear interpolation (grid): a motion-limited
+    # speed is where a margin crosses zero, and a margin flat in speed moves its crossing
+    # by several times the interpolations' difference (up to 1 %): within 0.5 % median
+    # (0.28 % measured), 5 % at worst (3.9 %), and 0.3 % on the route's average speed
+    deviation = np.abs(nlp_speed - grid_speed) / np.maximum(grid_speed, 1e-9)
+    deviation = np.where(grid_speed > 0, deviation, np.abs(nlp_speed))
+    print(f"speed deviation: median {np.median(deviation):.2e}, largest {deviation.max():.2e}")
+    assert np.median(deviation) < 5e-3
+    assert deviation.max() < 0.05
+    assert float(sol.value(block.average_speed)) / KN == pytest.approx(
+        float(ds["average_speed_with_motions_kn"].values[0]), rel=3e-3)
+    # where the grid puts the ship at the floor the NLP holds it at or below the floor
+    floor = problem.method.limits.minimum_speed_ms / KN
+    assert np.all(nlp_speed[regimes == AT_FLOOR] <= floor * (1 + 1e-6))
+    assert np.all(nlp_speed[regimes == SAILING] >= floor * (1 - 1e-6))
+    assert np.all(nlp_speed[regimes == HOVE_TO] == 0.0)
+
+
+def test_nlp_binding_limits_are_the_grid_evaluators(at_fixed_design):
+    """Where the grid evaluator reduced the speed for a motion limit, that limit carries
+    the NLP's largest multiplier in the sea state (in most sea states: the two
+    interpolations can swap two limits that bind at nearly the same speed)."""
+    state, ds, opti, sol, block = at_fixed_design
+    agree = total = 0
+    for i, (g, regime) in enumerate(zip(ds["binding_limit"].values[0], state["regimes"])):
+        if regime != SAILING or not g:
+            continue
+        duals = {name: abs(constraint_dual(opti, sol, c))
+                 for (name, j), c in block.constraints.items() if j == i}
+        total += 1
+        agree += limit_name(max(duals, key=duals.get)) == g
+    print(f"binding limits: {agree} of {total} motion-limited sea states agree")
+    assert total >= 10
+    assert agree / total >= 0.9
+
+
+def test_leg_averages_are_the_same_for_arrays_and_expression_lists(problem):
+    """design.voyage.averages over legs (distance over time) on numpy arrays and on lists
+    of CasADi expressions: one relation, the same numbers."""
+    route = problem.full_route
+    rng = np.random.default_rng(2)
+    speed = rng.uniform(3.0, 10.0, route.h13_m.size)
+    fuel = rng.uniform(0.5, 2.0, route.h13_m.size)
+    average, per_metre = averages(speed, fuel, route)
+    symbols = ca.SX.sym("v", route.h13_m.size)
+    f = ca.Function("avg", [symbols], list(averages(
+        [symbols[i] for i in range(route.h13_m.size)], list(fuel), route)))
+    sym_average, sym_fuel = (float(v) for v in f(speed))
+    assert sym_average == pytest.approx(float(average), rel=1e-12)
+    assert sym_fuel == pytest.approx(float(per_metre), rel=1e-12)
