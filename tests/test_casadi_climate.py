@@ -23,7 +23,7 @@ from design.motion_limits import limit_name
 from design.units import RHO_SEA_WATER as RHO
 from optimisers.casadi_nlp import (AT_FLOOR, HOVE_TO, SAILING, SPLINE_KEYS, _interpolants,
                                    _seed_states, constraint_dual, sea_states_of, seaway_block)
-from optimisers.evaluate_batch import design_arrays, ship_model
+from optimisers.evaluate_batch import design_arrays, evaluate_batch, ship_model
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDY = ROOT / "studies" / "ny_rotterdam_liner_north_atlantic.toml"
@@ -169,3 +169,38 @@ def test_leg_averages_are_the_same_for_arrays_and_expression_lists(problem):
     sym_average, sym_fuel = (float(v) for v in f(speed))
     assert sym_average == pytest.approx(float(average), rel=1e-12)
     assert sym_fuel == pytest.approx(float(per_metre), rel=1e-12)
+
+
+def test_optimiser_on_a_climate_matches_the_grid(problem):
+    """The CasADi optimum on the climate (a space narrowed around the liner's optimum): in
+    the design space, feasible for the grid evaluator (the share of the time at the floor
+    within the allowance included), and no point of a 5^4 grid over the same space
+    better by more than 0.2 %; each start an active set that ends when the regimes agree."""
+    from optimisers.casadi_nlp import optimise
+    from optimisers.grid import grid_optimum
+
+    narrow = dataclasses.replace(problem, grids={
+        "lb": np.linspace(6.0, 6.6, 5), "bt": np.linspace(2.95, 3.2, 5),
+        "cb": np.linspace(0.66, 0.72, 5), "installed_power_kw": np.linspace(5000, 8000, 5)})
+    result = optimise(narrow)
+    design = result["design"]
+    for name, (lo, hi) in narrow.bounds.items():
+        assert lo - 1e-9 <= design[name] <= hi + 1e-9
+    row = evaluate_batch(narrow, pd.DataFrame({v: [design[v]]
+                                               for v in narrow.variable_names})).iloc[0]
+    assert bool(row["feasible"]), row["violations"]
+    assert float(row["margin_motion_floor"]) >= 0.0
+    assert result["grid_evaluator"]["criterion"] == pytest.approx(row["criterion"])
+    best_row, _ = grid_optimum(narrow, chunk_size=625, progress=False)
+    assert narrow.sign * row["criterion"] <= narrow.sign * best_row["criterion"] * (1 + 2e-3)
+    rounds = [s for s in result["starts"] if "active_set_round" in s]
+    assert rounds
+    # the optimum's regimes are the grid evaluator's there (the active set converged; the
+    # last back-off may move the design a little: at most 0.1 % of the time differs)
+    regimes = np.array([s["regime"] for s in result["sea_states"]], dtype=object)
+    frame = pd.DataFrame({v: [design[v]] for v in narrow.variable_names})
+    grid_regimes = _seed_states(narrow, frame, False)[0]["regimes"]
+    assert {SAILING, AT_FLOOR} <= set(regimes)
+    assert narrow.route.fraction[regimes != grid_regimes].sum() <= 1e-3
+    print(f"casadi {row['criterion']:.4f} against the 5^4 grid's {best_row['criterion']:.4f}, "
+          f"{result['wall_time_s']:.0f} s, {len(rounds)} active-set rounds")
