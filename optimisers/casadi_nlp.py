@@ -185,7 +185,8 @@ def seaway_block(opti: ca.Opti, hull: Hull, power_w, *, route, table, method: Me
                             for i in members]).T
         keep_in_table(v_row, group, parameters)
         function = _SeaStateFunction(hull.rho, method, engine.kind, traditional, angle,
-                                     None if traditional else (table, group))
+                                     None if traditional else (table, group),
+                                     parameters.size1())
         mapped = function.function if n == 1 else function.function.map(n)
         balance, margins, brake = mapped(v_row, j_row,
                                          ca.DM([[seas[i]["wind_speed_ms"] for i in members]]),
@@ -294,10 +295,11 @@ class _SeaStateFunction:
     mapped over the group's sea states.  The ship's relations are traced once with SX
     symbols (evaluated by CasADi's scalar virtual machine); the table's splines (``table``:
     the interpolants and the group; None for the traditional way) are called from an MX
-    function around them (CasADi's B-splines have no SX form)."""
+    function around them (CasADi's B-splines have no SX form); ``n_parameters``: the size
+    of the sea state's table parameters."""
 
     def __init__(self, rho, method: Method, engine_kind: str, traditional: bool,
-                 wind_angle_rad: float = 0.0, table=None):
+                 wind_angle_rad: float = 0.0, table=None, n_parameters: int = 0):
         v, j, wind = ca.SX.sym("v"), ca.SX.sym("j"), ca.SX.sym("wind")
         hull_sx = ca.SX.sym("hull", len(HULL_FIELDS))
         point = ca.SX.sym("point", 8)
@@ -323,8 +325,6 @@ class _SeaStateFunction:
         # the table quantities at (V, sea state) around it
         names = ["v", "j", "wind", "parameters", "hull", "point"]
         outputs = ["thrust_balance", "margins", "brake_power"]
-        n_parameters = 0 if table is None else len(table[0].parameters(
-            {"h13_m": 1.0, "tp_s": 1.0, "heading_deg": 180.0}))
         v, j, wind = ca.MX.sym("v"), ca.MX.sym("j"), ca.MX.sym("wind")
         parameters = ca.MX.sym("parameters", n_parameters)
         hull_mx, point_mx = ca.MX.sym("hull", len(HULL_FIELDS)), ca.MX.sym("point", 8)

@@ -79,23 +79,29 @@ def solution(problem, row: pd.Series | None, wall_time_s: float, **extra) -> dic
 def reduction_check(problem, row: pd.Series | None) -> dict | None:
     """The climate reduction's error on a design (the sweep's best): its route-averaged
     speed on the reduced climate the sweep ran and on the full climate
-    (design.climate_route.ClimateRoute.reduced)."""
+    (design.climate_route.ClimateRoute.reduced), and whether every constraint still holds
+    on the full climate."""
     import dataclasses
 
-    from optimisers.evaluate_batch import design_arrays, ship_model
+    from optimisers.evaluate_batch import assemble, design_arrays, ship_model
 
     if row is None:
         return None
     design = pd.DataFrame({v: [float(row[v])] for v in problem.variable_names})
     x = design_arrays(problem, design)
-    speeds, floor = {}, {}
+    speeds, floor, models = {}, {}, {}
     allowed = problem.method.max_time_share_limits_exceeded
     for label, route in (("reduced", problem.route), ("full", problem.full_route)):
-        ds = ship_model(dataclasses.replace(problem, route=route), x, traditional=False)
+        on_route = dataclasses.replace(problem, route=route)
+        models[label] = on_route, ship_model(on_route, x, traditional=False)
+        ds = models[label][1]
         speeds[label] = (float(ds["average_speed_with_motions_kn"].values[0]),
                          int(route.h13_m.size))
         # the share of the time the limits are exceeded at the floor or the ship hove to
         floor[label] = allowed - float(ds["motion_floor_margin"].values[0])
+    # every constraint of the problem on the full climate (the schedule's speed too)
+    full_problem, full_ds = models["full"]
+    full = assemble(full_problem, design, x, full_ds, False).iloc[0]
     (v_red, n_red), (v_full, n_full) = speeds["reduced"], speeds["full"]
     return {"method": problem.route.reduction, "sea_states_reduced": n_red,
             "sea_states_full": n_full, "average_speed_reduced_kn": v_red,
@@ -103,7 +109,10 @@ def reduction_check(problem, row: pd.Series | None) -> dict | None:
             "relative_error_percent": 100.0 * (v_red - v_full) / v_full,
             "time_share_limits_exceeded_reduced": floor["reduced"],
             "time_share_limits_exceeded_full": floor["full"],
-            "time_share_limits_exceeded_allowed": allowed}
+            "time_share_limits_exceeded_allowed": allowed,
+            "criterion_full": float(full["criterion"]),
+            "feasible_full": bool(full["feasible"]),
+            "violations_full": str(full["violations"])}
 
 
 def reduction_note(check: dict | None) -> str:
@@ -117,9 +126,8 @@ def reduction_note(check: dict | None) -> str:
             f" % of the time on the reduced climate, "
             f"{100 * check['time_share_limits_exceeded_full']:.2f} % on the full (allowed "
             f"{100 * check['time_share_limits_exceeded_allowed']:.2g} %)"
-            + ("" if check["time_share_limits_exceeded_full"]
-               <= check["time_share_limits_exceeded_allowed"] else
-               ": on the full climate this design is infeasible"))
+            + ("" if check["feasible_full"] else
+               f": on the full climate this design is infeasible ({check['violations_full']})"))
 
 
 def at_sea(problem, row: pd.Series | None) -> pd.Series | None:

@@ -204,3 +204,21 @@ def test_optimiser_on_a_climate_matches_the_grid(problem):
     assert narrow.route.fraction[regimes != grid_regimes].sum() <= 1e-3
     print(f"casadi {row['criterion']:.4f} against the 5^4 grid's {best_row['criterion']:.4f}, "
           f"{result['wall_time_s']:.0f} s, {len(rounds)} active-set rounds")
+
+
+def test_reduction_check_judges_every_constraint_on_the_full_climate(problem):
+    """A schedule speed just above the design's average on the full climate: the check
+    finds the design infeasible there and names the schedule (not only the share of the
+    time at the floor, which stays within its allowance)."""
+    from studies.design_commands import reduction_check, reduction_note
+
+    row = pd.Series({"lb": 6.6, "bt": 3.1, "cb": 0.7, "installed_power_kw": 7000.0})
+    check = reduction_check(problem, row)
+    assert check["feasible_full"], check["violations_full"]
+    schedule = dataclasses.replace(problem,
+                                   min_average_speed_kn=check["average_speed_full_kn"] + 0.01)
+    check = reduction_check(schedule, row)
+    assert check["time_share_limits_exceeded_full"] <= check["time_share_limits_exceeded_allowed"]
+    assert not check["feasible_full"]
+    assert "min_speed" in check["violations_full"]
+    assert "infeasible" in reduction_note(check)
