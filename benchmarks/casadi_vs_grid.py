@@ -4,7 +4,8 @@ Prints JSON: the best feasible point of a full-factorial grid with N values per 
 over the study's bounds (N = 40 by default: 2.56 million designs), the CasADi optimum
 re-evaluated with the same grid evaluator, their relative difference, both wall times and
 the speed-up.  Both are timed for the seakeeping solve only, after the costs they share
-(Series 60 splines, table arrays) and including their own set-up.
+(Series 60 splines, table arrays, a climate's node statistics: the grid's first, cold run
+is reported beside) and including their own set-up.
 
     python benchmarks/casadi_vs_grid.py [--study studies/ny_rotterdam_liner.toml] [--n 40]
 """
@@ -35,15 +36,22 @@ def main():
 
     problem = load_problem(args.study)
     # One-time costs both searches share (the Series 60 family's coefficient splines, the
-    # table's arrays) are paid before either clock starts; the optimiser's own set-up (its
-    # B-spline fits, building the NLP) is timed with it.
+    # table's arrays; on a climate route the statistics at the transfer table's hull nodes
+    # and lattice lengths, cached per process) are paid before the clocks that are
+    # compared: the grid runs once cold (timed, reported), then CasADi, then the grid
+    # again.  The optimiser's own set-up (its B-spline fits, building the NLP) is timed
+    # with it.
     evaluate_batch(problem, problem.designs(0, 1))
+    fine = dataclasses.replace(problem, grids={
+        k: np.linspace(v.min(), v.max(), args.n) for k, v in problem.grids.items()})
+    start = time.perf_counter()
+    grid_optimum(fine, progress=False)
+    grid_cold_s = time.perf_counter() - start
+
     start = time.perf_counter()
     result = optimise(problem)
     casadi_s = time.perf_counter() - start
 
-    fine = dataclasses.replace(problem, grids={
-        k: np.linspace(v.min(), v.max(), args.n) for k, v in problem.grids.items()})
     start = time.perf_counter()
     row, counts = grid_optimum(fine, progress=False)
     grid_s = time.perf_counter() - start
@@ -53,7 +61,7 @@ def main():
     print(json.dumps({
         "criterion": problem.criterion_key, "sense": problem.sense,
         "grid": {"n_per_variable": args.n, "n_designs": fine.n_designs,
-                 "best": grid_value, "wall_time_s": grid_s,
+                 "best": grid_value, "wall_time_s": grid_s, "wall_time_cold_s": grid_cold_s,
                  "design": {v: float(row[v]) for v in problem.variable_names}},
         "casadi": {"criterion_nlp": result["criterion"]["value"],
                    "criterion_grid_evaluator": casadi_value,
