@@ -196,3 +196,31 @@ def test_optimise_measures_the_reduction_as_the_report_reevaluates_it(tmp_path):
     md = (rep / "report.md").read_text()
     assert f"{check['relative_error_percent']:+.3f} %" in md
     assert "The grid search evaluated every design on the climate reduced" in md
+
+
+def test_casadi_optimise_on_a_climate_through_the_command(tmp_path):
+    """`optimise --method casadi` on a climate route: its optimum feasible for the grid
+    evaluator (the share of the time at the floor within the allowance), no worse than
+    the best of the study's 8 grid designs (the CasADi search is continuous over the same
+    bounds), the climate reduction measured on it, and the design report written."""
+    study = tmp_path / "climate.toml"
+    study.write_text(CLIMATE_STUDY)
+    out = {}
+    for method in ("casadi", "grid"):
+        js, rep = tmp_path / f"{method}.json", tmp_path / f"rep_{method}"
+        args = ["optimise", study, "--method", method, "--json", js, "--no-progress"]
+        if method == "casadi":
+            args += ["--report", rep]
+        res = CliRunner().invoke(main, [str(a) for a in args])
+        assert res.exit_code == 0, res.output
+        out[method] = json.loads(js.read_text())
+    casadi, grid = out["casadi"], out["grid"]
+    assert casadi["optimiser"]["grid_evaluator"]["feasible"]
+    assert casadi["criterion"]["grid_evaluator_value"] <= grid["criterion"]["value"] * (1 + 1e-9)
+    check = casadi["climate_reduction"]
+    assert check["sea_states_full"] > check["sea_states_reduced"]
+    assert check["time_share_limits_exceeded_reduced"] <= check["time_share_limits_exceeded_allowed"]
+    regimes = {s["regime"] for s in casadi["optimiser"]["sea_states"]}
+    assert "sailing" in regimes
+    md = (tmp_path / "rep_casadi" / "report.md").read_text()
+    assert "## Climate reduction" in md
