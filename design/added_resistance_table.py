@@ -27,6 +27,7 @@ from design import added_resistance as ar
 from design import series60
 from design.seaway import table_froude_speed
 from design.seakeeping_table import SeakeepingTable
+from design.transfer_table import covering_nodes
 from design.units import G, RHO_SEA_WATER
 
 ADDED = "added_resistance_1e3_over_rho_g_lbp3"
@@ -77,25 +78,6 @@ def with_added_resistance(table: SeakeepingTable, method: str,
     return SeakeepingTable(ds, doubtful=None, name=f"{table.name} (added resistance: {short})")
 
 
-MIN_NODES = 4  # per axis where the table has them: the optimiser's splines are cubic
-
-
-def covering_nodes(nodes: np.ndarray, limits) -> np.ndarray:
-    """Mask of the nodes that cover [lo, hi]: those inside and the bracketing ones, widened
-    to :data:`MIN_NODES` where the table has as many."""
-    if limits is None or nodes.size <= MIN_NODES:
-        return np.ones(nodes.size, bool)
-    lo, hi = limits
-    first = max(int(np.searchsorted(nodes, lo, side="right")) - 1, 0)
-    last = min(int(np.searchsorted(nodes, hi, side="left")), nodes.size - 1)
-    while last - first + 1 < MIN_NODES:
-        if last < nodes.size - 1:
-            last += 1
-        if last - first + 1 < MIN_NODES and first > 0:
-            first -= 1
-    keep = np.zeros(nodes.size, bool)
-    keep[first:last + 1] = True
-    return keep
 
 
 @functools.lru_cache(maxsize=64)

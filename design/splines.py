@@ -21,7 +21,7 @@ from scipy.interpolate import make_interp_spline
 
 from design.errors import UserError
 from design.seakeeping_table import AXES, QUANTITIES, SeakeepingTable
-from design.added_resistance_table import covering_nodes
+from design.transfer_table import covering_nodes
 from design.transfer_table import ADDED_RESISTANCE
 from design.units import G
 

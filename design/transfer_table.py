@@ -477,3 +477,27 @@ def _rounded(values):
     bits = v.view(np.uint32)
     rounded = (bits + np.uint32(1 << (drop - 1))) & np.uint32(~((1 << drop) - 1) & 0xFFFFFFFF)
     return np.where(np.isfinite(v), rounded.view(np.float32), v)
+
+
+# The hull nodes of a table (statistics or transfer functions) that designs in a box need:
+# the added-resistance methods are computed on them only (design.added_resistance_table)
+# and the optimiser's climate splines stand on them (design.splines).
+MIN_NODES = 4  # per axis where the table has them: the optimiser's splines are cubic
+
+
+def covering_nodes(nodes: np.ndarray, limits) -> np.ndarray:
+    """Mask of the nodes that cover [lo, hi]: those inside and the bracketing ones, widened
+    to :data:`MIN_NODES` where the table has as many (all of them for ``limits`` None)."""
+    if limits is None or nodes.size <= MIN_NODES:
+        return np.ones(nodes.size, bool)
+    lo, hi = limits
+    first = max(int(np.searchsorted(nodes, lo, side="right")) - 1, 0)
+    last = min(int(np.searchsorted(nodes, hi, side="left")), nodes.size - 1)
+    while last - first + 1 < MIN_NODES:
+        if last < nodes.size - 1:
+            last += 1
+        if last - first + 1 < MIN_NODES and first > 0:
+            first -= 1
+    keep = np.zeros(nodes.size, bool)
+    keep[first:last + 1] = True
+    return keep
