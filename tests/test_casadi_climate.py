@@ -222,3 +222,33 @@ def test_reduction_check_judges_every_constraint_on_the_full_climate(problem):
     assert not check["feasible_full"]
     assert "min_speed" in check["violations_full"]
     assert "infeasible" in reduction_note(check)
+
+
+def test_climate_splines_of_a_climate_of_hs_alone_are_the_fully_developed_sea(problem):
+    """A climate of Hs alone (no period) is the fully developed PM sea of each Hs whatever
+    the study's spectrum (here JONSWAP): its own splines, at the fully developed sea's peak
+    period, give ClimateStatistics' figures at the table's nodes."""
+    from design.splines import climate_periods
+
+    climate = problem.table
+    hs = np.array([2.0, 4.0, 6.0])
+    tp = climate_periods({"h13_m": hs, "tp_s": np.full(3, np.nan)})
+    lbp_lo, lbp_hi = problem.lbp_range()
+    interp = ClimateInterpolants(climate, _hull_box(problem),
+                                 (tp.min() * np.sqrt(9.80665 / lbp_hi) / 1.02,
+                                  tp.max() * np.sqrt(9.80665 / lbp_lo) * 1.02))
+    hull = problem.hull(np.array([150.0]), 7.0, 3.0, 0.7)
+    froude = float(climate.froude[6])
+    worst = 0.0
+    for h in hs:
+        sea = {"h13_m": float(h), "tp_s": np.nan, "heading_deg": 150.0}
+        assert interp.group(sea) == (150.0, True)
+        values = interp.values_at(SPLINE_KEYS, hull, froude, interp.group(sea),
+                                  ca.DM(interp.parameters(sea)))
+        curves = climate.froude_curve_set(list(SPLINE_KEYS.values()), hull=hull,
+                                          h13_m=[h], tp_s=[np.nan], heading_deg=[150.0])
+        for name, c in zip(SPLINE_KEYS, curves):
+            exact = float(np.interp(froude, c.froude_nodes, c.values[0, 0]))
+            worst = max(worst, abs(float(values[name]) - exact)
+                        / float(np.abs(c.values[0, 0]).max()))
+    assert worst < 1e-3
