@@ -676,8 +676,11 @@ def _extract(nlp: _Nlp, sol, problem, traditional: bool) -> dict:
     sea_states = []
     seas = [CALM_SEA] if traditional else sea_states_of(problem.route)
     floor = problem.method.limits.minimum_speed_ms
+    of_sea_state: dict = {}
+    for (name, i), g in block.constraints.items():
+        of_sea_state.setdefault(i, []).append((name, g))
     for i, (sea, regime) in enumerate(zip(seas, block.regimes)):
-        active = {name: multiplier(g) for (name, j), g in block.constraints.items() if j == i}
+        active = {name: multiplier(g) for name, g in of_sea_state.get(i, [])}
         binding = max(active, key=lambda k: abs(active[k])) if active else None
         speed = _value(sol, block.speeds[i])
         if binding is not None and abs(active[binding]) < 1e-9 * abs(scale):
