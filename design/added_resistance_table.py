@@ -78,8 +78,6 @@ def with_added_resistance(table: SeakeepingTable, method: str,
     return SeakeepingTable(ds, doubtful=None, name=f"{table.name} (added resistance: {short})")
 
 
-
-
 @functools.lru_cache(maxsize=64)
 def entrance_and_run_over_lbp(cb: float) -> tuple[float, float]:
     """SNNM's entrance and run lengths of the Series 60 waterline of a block coefficient,

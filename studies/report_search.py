@@ -127,7 +127,8 @@ def build_search_report(problem, command: dict, *, sweep=None, traditional_sweep
                 _summary_section(problem, command, payload, is_sweep),
                 _comparison_section(problem, payload, counter, sea, trad, trad_sea)]
     if payload.get("climate"):
-        sections.append(_reduction_section(payload["climate"], is_sweep))
+        sections.append(_reduction_section(payload["climate"], is_sweep,
+                                           command.get("method")))
     if not is_sweep:
         payload["optimisation"] = optimisation_payload(problem, command, rows)
         sections += _optimisation_sections(problem, payload["optimisation"])
@@ -655,10 +656,11 @@ def _cells_table(label: str, o: dict) -> Table:
              "no sea state of the climate there.")
 
 
-def _reduction_section(cl: dict, is_sweep: bool) -> Section:
+def _reduction_section(cl: dict, is_sweep: bool, method: str | None = None) -> Section:
     r = cl["reduction"]
     check = r["check"]
     search = ("The sweep evaluated every design" if is_sweep else
+              "The CasADi optimiser searched" if method == "casadi" else
               "The grid search evaluated every design")
     blocks = [Paragraph(
         f"Method: {r['method']}. {search} on the climate reduced to "
@@ -683,7 +685,10 @@ def _reduction_section(cl: dict, is_sweep: bool) -> Section:
          ["speed made good with the motion limits, full climate [kn]",
           _fmt(check["average_speed_full_kn"], ".3f")],
          ["error of the reduction, (reduced - full) / full [%]",
-          _fmt(check["relative_error_percent"], "+.3f")]],
+          _fmt(check["relative_error_percent"], "+.3f")],
+         *([["feasible on the full climate [-]",
+             "yes" if check["feasible_full"] else f"no: {check['violations_full']}"]]
+           if "feasible_full" in check else [])],
         align="lr", row_headers=True,
         note=f"The optimum with seakeeping, {where}."))
     blocks.append(Paragraph(

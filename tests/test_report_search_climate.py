@@ -223,4 +223,6 @@ def test_casadi_optimise_on_a_climate_through_the_command(tmp_path):
     regimes = {s["regime"] for s in casadi["optimiser"]["sea_states"]}
     assert "sailing" in regimes
     md = (tmp_path / "rep_casadi" / "report.md").read_text()
-    assert "## Climate reduction" in md
+    section = md.split("## Climate reduction", 1)[1].split("\n## ", 1)[0]
+    assert "The CasADi optimiser searched on the climate reduced" in section
+    assert "feasible on the full climate" in section
