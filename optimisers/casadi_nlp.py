@@ -87,6 +87,7 @@ class SeawayBlock:
     regimes: tuple = ()  # per sea state: SAILING, AT_FLOOR or HOVE_TO
     motion_backoff: object = None  # parameter (sea states): the motion margins' back-off
     thrust_balance: dict = field(default_factory=dict)  # sea state -> KT - c J^2
+    partial_sums: list = field(default_factory=list)  # (variables, terms): _partial_sums
 
 
 def sea_states_of(route) -> list[dict]:
@@ -110,7 +111,9 @@ def seaway_block(opti: ca.Opti, hull: Hull, power_w, *, route, table, method: Me
     ``table``: the splines of the sea states' table quantities, a
     :class:`design.splines.TableInterpolants` (a 1972 histogram) or
     :class:`design.splines.ClimateInterpolants` (a climate route); ``regimes``: per sea
-    state SAILING (default), AT_FLOOR or HOVE_TO (see there)."""
+    state SAILING (default), AT_FLOOR or HOVE_TO (see there).  The route averages' sums
+    are variables (:func:`_partial_sums`): after the other initial values, give them
+    theirs with :func:`start_partial_sums`."""
     method = dataclasses.replace(method, traditional=traditional)
     p, limits = method.propulsion, method.limits
     # the traditional way: one calm-water "sea state" (the table does not enter)
@@ -228,12 +231,41 @@ def seaway_block(opti: ca.Opti, hull: Hull, power_w, *, route, table, method: Me
         block.average_speed = route_average_speed(block.speeds, [1.0])
         block.fuel_per_metre = fuel_per_distance(block.speeds, [1.0], fuel_rates)
     else:
-        block.average_speed, block.fuel_per_metre = averages(block.speeds, fuel_rates, route)
+        block.average_speed, block.fuel_per_metre = averages(
+            block.speeds, fuel_rates, route, total=_partial_sums(opti, block.partial_sums))
     block.design_variables = (v_d, j_d, pitch)
     return block
 
 
 HULL_FIELDS = tuple(f.name for f in dataclasses.fields(Hull) if f.name != "rho")
+
+
+def _partial_sums(opti: ca.Opti, kept: list):
+    """A ``total`` for the route averages (:mod:`design.voyage`): the sum of the terms as
+    the last of NLP variables s_k = s_(k-1) + term_k, one constraint a term, instead of one
+    expression of every term.  A constraint that depends on every sea state's speed at once
+    (the schedule's average speed, the fleet's capacity) leaves no two columns of the NLP's
+    Jacobian to be computed together: 960 directional derivatives for the liner on the
+    IACS climate, against a few dozen with the partial sums.  ``kept`` collects (variables,
+    terms) for the warm start (:func:`start_partial_sums`)."""
+    def total(terms):
+        terms = list(terms)
+        if len(terms) <= 2:
+            return sum(terms[1:], terms[0]) if terms else 0.0
+        partial = opti.variable(len(terms))
+        opti.subject_to(partial - ca.vertcat(0.0, partial[:-1]) == ca.vertcat(*terms))
+        kept.append((partial, ca.vertcat(*terms)))
+        return partial[-1]
+
+    return total
+
+
+def start_partial_sums(opti: ca.Opti, block: SeawayBlock):
+    """Initial values of the partial sums from the terms at the other variables' initial
+    values (the sums' constraints then hold at the start)."""
+    for partial, terms in block.partial_sums:
+        values = np.asarray(opti.value(terms, opti.initial()), float).ravel()
+        opti.set_initial(partial, np.cumsum(values))
 
 
 def constraint_dual(opti: ca.Opti, sol, g, cache: dict | None = None) -> float:
@@ -537,6 +569,7 @@ def _warm_start(nlp: _Nlp, problem, row, seed: dict, traditional: bool):
     for i, v, j in block.operating:
         opti.set_initial(v, float(seed["v_motion"][i]))
         opti.set_initial(j, float(seed["sea_advance_ratio"][i]))
+    start_partial_sums(opti, block)
     opti.set_initial(opti.lam_g, 0.0)
     opti.set_value(nlp.objective_scale, max(abs(float(row["criterion"])), 1e-9))
     if nlp.fleet_bounds is not None:

@@ -22,7 +22,8 @@ from design.hull import series60_hull
 from design.motion_limits import limit_name
 from design.units import RHO_SEA_WATER as RHO
 from optimisers.casadi_nlp import (AT_FLOOR, HOVE_TO, SAILING, SPLINE_KEYS, _interpolants,
-                                   _seed_states, constraint_dual, sea_states_of, seaway_block)
+                                   _seed_states, constraint_dual, sea_states_of, seaway_block,
+                                   start_partial_sums)
 from optimisers.evaluate_batch import design_arrays, evaluate_batch, ship_model
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -105,6 +106,7 @@ def at_fixed_design(problem):
         opti.set_initial(j, float(state["sea_advance_ratio"][i]))
     for var, key in zip(block.design_variables, ("speed", "advance_ratio", "pitch_ratio")):
         opti.set_initial(var, state[key])
+    start_partial_sums(opti, block)
     opti.solver("ipopt", {"print_time": False}, {"print_level": 0, "sb": "yes",
                                                  "hessian_approximation": "limited-memory"})
     sol = opti.solve()

@@ -12,7 +12,7 @@ from design.hull import series60_hull
 from design.ship_model import Alternatives, Method, ShipModel
 from design.units import FT, HP, KN
 from design.splines import TableInterpolants
-from optimisers.casadi_nlp import constraint_dual, seaway_block
+from optimisers.casadi_nlp import constraint_dual, seaway_block, start_partial_sums
 from design.series60 import form_coefficients
 from seakeeping_tables.shipped import regenerated_table
 
@@ -99,6 +99,7 @@ def test_nlp_reproduces_the_voluntary_speed_reduction(table):
         opti.set_initial(j, 0.55)
     for var, value in zip(block.design_variables, (19 * KN, 0.55, 0.8)):
         opti.set_initial(var, value)
+    start_partial_sums(opti, block)  # the route averages' sums, from the speeds above
     # limited-memory Hessians, as the optimiser (the exact Hessian of the table splines is
     # CasADi's own second derivative, slow to set up)
     opti.solver("ipopt", {"print_time": False}, {"print_level": 0, "sb": "yes",
