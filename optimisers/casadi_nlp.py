@@ -627,11 +627,12 @@ def _active_set(problem, traditional: bool, row, state: dict):
     the grid evaluator at the seed (the limits imposed where it sails, not where it is at
     the floor or hove to) and solved; the grid evaluator's regimes at the solution are
     then compared and, where they differ, taken and the NLP solved again (from the grid
-    evaluator's state there), until they agree.  A sea state the grid evaluator puts at
-    the floor that the NLP had sailing within its limits (the splines against the grid's
-    interpolation), where taking it would exceed the allowance, stays sailing with its
-    motion margins backed off by the grid's shortfall there (times a safety factor, as
-    :func:`_consistent`).  A 1972 histogram's sea states all sail: one round."""
+    evaluator's state there), until they agree.  Where the grid evaluator's regimes would
+    exceed the allowance, the sea states it newly puts at the floor that the NLP had
+    sailing within its limits (the splines against the grid's interpolation) stay
+    sailing, their motion margins backed off by the grid's shortfall there (times a
+    safety factor, as :func:`_consistent`).  A 1972 histogram's sea states all sail: one
+    round."""
     regimes, backoff = state["regimes"], np.zeros(len(state["regimes"]))
     outcomes, found = [], None
     climate = not traditional and problem.route.averaging == "time"
@@ -658,10 +659,10 @@ def _active_set(problem, traditional: bool, row, state: dict):
             break
         design = pd.DataFrame({v: [result["design"][v]] for v in problem.variable_names})
         state = _seed_states(problem, design, traditional)[0]
-        new, backoff = _next_regimes(problem, regimes, state, backoff)
-        if tuple(new) == tuple(regimes):
+        new, new_backoff = _next_regimes(problem, regimes, state, backoff)
+        if tuple(new) == tuple(regimes) and np.array_equal(new_backoff, backoff):
             break
-        regimes = new
+        regimes, backoff = new, new_backoff
         row = pd.Series({**result["design"], "criterion": value,
                          "fleet_ships_relaxed": result["fleet_ships_relaxed"]})
     return found, outcomes

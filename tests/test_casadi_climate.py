@@ -254,3 +254,30 @@ def test_climate_splines_of_a_climate_of_hs_alone_are_the_fully_developed_sea(pr
             worst = max(worst, abs(float(values[name]) - exact)
                         / float(np.abs(c.values[0, 0]).max()))
     assert worst < 1e-3
+
+
+def test_active_set_takes_the_grids_regimes_within_the_allowance_else_backs_off():
+    """The active set's update: the grid evaluator's regimes where the share of the time at
+    the floor stays within the allowance; beyond it, the sea states it newly puts at the
+    floor stay sailing and their motion margins are tightened by the grid's shortfall at
+    the floor times the safety factor."""
+    from types import SimpleNamespace
+
+    from optimisers.casadi_nlp import BACKOFF_SAFETY, _next_regimes
+
+    problem = SimpleNamespace(route=SimpleNamespace(fraction=np.array([0.5, 0.495, 0.004,
+                                                                        0.001])),
+                              method=SimpleNamespace(max_time_share_limits_exceeded=0.01))
+    old = np.array([SAILING, SAILING, SAILING, AT_FLOOR], dtype=object)
+    backoff = np.zeros(4)
+    # one more sea state at the floor, 0.5 % of the time in all: taken
+    state = {"regimes": np.array([SAILING, SAILING, AT_FLOOR, AT_FLOOR], dtype=object),
+             "floor_margin": np.array([0.2, 0.1, -0.03, -0.4])}
+    new, after = _next_regimes(problem, old, state, backoff)
+    assert list(new) == list(state["regimes"]) and not after.any()
+    # the second sea state too would make 50 % of the time: it stays sailing, backed off
+    state = {"regimes": np.array([SAILING, AT_FLOOR, AT_FLOOR, AT_FLOOR], dtype=object),
+             "floor_margin": np.array([0.2, -0.02, -0.03, -0.4])}
+    new, after = _next_regimes(problem, old, state, backoff)
+    assert list(new) == [SAILING, SAILING, SAILING, AT_FLOOR]
+    np.testing.assert_allclose(after, [0.0, BACKOFF_SAFETY * 0.02, BACKOFF_SAFETY * 0.03, 0.0])
