@@ -27,10 +27,10 @@ from design import added_resistance as ar
 from design import series60
 from design.seaway import table_froude_speed
 from design.seakeeping_table import SeakeepingTable
+from design.transfer_table import ADDED_RESISTANCE as ADDED
 from design.transfer_table import covering_nodes
 from design.units import G, RHO_SEA_WATER
 
-ADDED = "added_resistance_1e3_over_rho_g_lbp3"
 METHODS = ("table", "snnm", "table_with_reflection")
 REFERENCE_LBP_M = 100.0  # the non-dimensional result does not depend on it (Froude scaling)
 KYY_OVER_LBP = 0.25  # the regenerated table's pitch gyradius (seakeeping_tables.responses)

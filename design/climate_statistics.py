@@ -38,6 +38,7 @@ from design.errors import OutOfRangeError
 from design.seakeeping_table import FroudeCurves, axis_weights
 from design.spectra import WaveSpectrum, pierson_moskowitz_peak_frequency
 from design.units import G
+from design.transfer_table import ADDED_RESISTANCE as _ADDED
 from design.transfer_table import AXES as TRANSFER_AXES
 from design.transfer_table import TransferTable
 
@@ -168,13 +169,10 @@ class ClimateStatistics:
         with threadpool_limits(limits=1, user_api="blas"):
             for start in range(0, flat.shape[0], block):
                 part = flat[start:start + block]
-                spectrum = WaveSpectrum("pierson_moskowitz") if fully_developed \
-                    else self.spectrum
-                stats = self.transfer.statistics(
-                    hs_m=seas[:, 0], tp_s=seas[:, 1], spectrum=spectrum,
-                    spreading_s=self.spreading_s, quantities=quantities,
-                    lb=t.axes["lb"][part[:, 0]][add], bt=t.axes["bt"][part[:, 1]][add],
-                    cb=t.axes["cb"][part[:, 2]][add], froude=self.froude[None, :, None],
+                stats = self._statistics(
+                    seas, quantities, lb=t.axes["lb"][part[:, 0]][add],
+                    bt=t.axes["bt"][part[:, 1]][add], cb=t.axes["cb"][part[:, 2]][add],
+                    froude=self.froude[None, :, None],
                     heading_deg=np.array([[[float(heading_deg)]]]), lbp_m=1.0)
                 for r, (quantity, station) in enumerate(requests):
                     v = stats.values[quantity][:, :, 0]                   # (N, F, S[, st])
@@ -305,7 +303,6 @@ class ClimateStatistics:
 
 
 _DIAGNOSTICS = ("zero_encounter_share", "spectrum_outside_share")
-_ADDED = "added_resistance_1e3_over_rho_g_lbp3"
 
 
 def _froude_trimmed(transfer: TransferTable) -> TransferTable:

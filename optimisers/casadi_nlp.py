@@ -86,7 +86,6 @@ class SeawayBlock:
     constraints: dict = field(default_factory=dict)
     regimes: tuple = ()  # per sea state: SAILING, AT_FLOOR or HOVE_TO
     motion_backoff: object = None  # parameter (sea states): the motion margins' back-off
-    thrust_balance: dict = field(default_factory=dict)  # sea state -> KT - c J^2
     partial_sums: list = field(default_factory=list)  # (variables, terms): _partial_sums
 
 
@@ -217,7 +216,6 @@ def seaway_block(opti: ca.Opti, hull: Hull, power_w, *, route, table, method: Me
         for c, i in enumerate(members):
             speed_of[i] = v[c]
             brake_of[i] = brake[c]
-            block.thrust_balance[i] = balance[c]
             block.operating.append((i, v[c], j[c]))
     block.operating.sort(key=lambda entry: entry[0])
     fuel_rates = []
